@@ -1,0 +1,23 @@
+find_package(yaml-cpp REQUIRED)
+
+# The model files are compiled into the host library so that the built-in arms need no files
+# at run time; `--model FILE` loads another copy.
+set(TENDRIL_MODELS worm3dof)
+set(embedded_cpp ${CMAKE_CURRENT_BINARY_DIR}/embedded_models.cpp)
+set(model_files)
+foreach(name IN LISTS TENDRIL_MODELS)
+  list(APPEND model_files ${PROJECT_SOURCE_DIR}/models/${name}.yaml)
+endforeach()
+add_custom_command(
+  OUTPUT ${embedded_cpp}
+  COMMAND ${CMAKE_COMMAND} -DOUT=${embedded_cpp} -DMODELS_DIR=${PROJECT_SOURCE_DIR}/models
+          "-DNAMES=${TENDRIL_MODELS}" -P ${PROJECT_SOURCE_DIR}/cmake/embed_models.cmake
+  DEPENDS ${model_files} ${PROJECT_SOURCE_DIR}/cmake/embed_models.cmake
+  COMMENT "Embedding arm models")
+
+add_library(tendril_host
+  src/model_file.cpp
+  ${embedded_cpp})
+target_include_directories(tendril_host PUBLIC include PRIVATE src)
+target_link_libraries(tendril_host PUBLIC tendril::core PRIVATE yaml-cpp)
+add_library(tendril::host ALIAS tendril_host)
