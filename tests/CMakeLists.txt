@@ -4,10 +4,15 @@ include(GoogleTest)
 
 # tendril_add_test(<name> SOURCES ... [LIBS ...]): one GoogleTest executable, its tests listed
 # in CTest one by one.
+# The main takes --sweep-count=N and --sweep-seed=N (tests/support/sweep.hpp).
+add_library(tendril_test_main STATIC support/main.cpp)
+target_link_libraries(tendril_test_main PUBLIC GTest::gtest)
+target_include_directories(tendril_test_main PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+
 function(tendril_add_test name)
   cmake_parse_arguments(T "" "" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${T_SOURCES})
-  target_link_libraries(${name} PRIVATE tendril::core GTest::gtest ${T_LIBS})
+  target_link_libraries(${name} PRIVATE tendril::core tendril_test_main ${T_LIBS})
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endfunction()
 

@@ -1,0 +1,5 @@
+tendril_add_test(core_math_test SOURCES vec_test.cpp dh_test.cpp)
+tendril_add_test(worm3dof_kinematics_test SOURCES worm3dof_fk_test.cpp worm3dof_ik_test.cpp)
+tendril_add_test(worm3dof_jacobian_test SOURCES worm3dof_jacobian_test.cpp
+                 LIBS rapidcheck rapidcheck_gtest)
+tendril_add_test(worm3dof_drive_test SOURCES worm3dof_drive_test.cpp)

@@ -336,8 +336,9 @@ inline Status joint_velocities(const Model<T>& m, const Joints<T>& q, const Vec3
   return solve(jacobian(m, q), rhs, qd_rad_s, pivot_tol) ? Status::Ok : Status::Singular;
 }
 
-// Static joint torques (N m) that balance an endpoint force f (N) applied by the arm:
-// tau = J3^T f with J3 the first three rows of J (eq. 16).
+// Static joint torques (N m) with which the arm exerts the force f (N) at its endpoint:
+// tau = J3^T f with J3 the first three rows of J (eq. 16). To hold a payload of mass M,
+// f = (0, 0, +M g); to push on the environment, f is the push.
 template <typename T>
 inline Vec4<T> joint_torques(const Model<T>& m, const Joints<T>& q, const Vec3<T>& f_n) {
   const Mat4<T> j = jacobian(m, q);
