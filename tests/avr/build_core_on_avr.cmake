@@ -1,0 +1,11 @@
+# Compiles and links core_on_avr.cpp for the ATmega2560 and prints the image size.
+execute_process(
+  COMMAND ${AVR_GXX} -mmcu=atmega2560 -std=gnu++14 -Os -fno-exceptions -fno-rtti -Wall -Wextra
+          -Werror -ffunction-sections -fdata-sections -Wl,--gc-sections -I ${INCLUDE} ${SRC}
+          -o ${OUT} -lm
+  RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "the core does not build for the ATmega2560:\n${out}${err}")
+endif()
+execute_process(COMMAND ${AVR_SIZE} -A ${OUT} OUTPUT_VARIABLE size)
+message(STATUS "core_on_avr.elf (float FK, IK, Jacobian, statics, drive mapping):\n${size}")
