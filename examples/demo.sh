@@ -1,0 +1,21 @@
+#!/usr/bin/env bash
+# The main job on the built-in worm-drive arm: what the model is, where the canonical posture
+# puts the endpoint, how a target is solved down to encoder counts, and what the motors must
+# deliver to move and hold it. Called by `./run demo` with the build directory.
+set -euo pipefail
+build="${1:?usage: demo.sh BUILD_DIR}"
+tendril="$build/apps/tendril/tendril"
+
+step() { printf '\n\033[1m$ %s\033[0m\n' "$*"; }
+run() { step "tendril $*"; "$tendril" "$@"; }
+
+run info
+run fk 0 90 -90
+run ik 475 100 550
+run ik 475 100 550 --all
+run jacobian 0 90 -90 --velocity 0 0 470 --force 0 0 9.80665
+step "tendril ik 200 400 600   # outside the base's +-45 deg: refused, naming the joint"
+"$tendril" ik 200 400 600 || true
+step "examples"
+"$build/examples/example_01_forward_inverse"
+"$build/examples/example_02_jacobian_statics"
