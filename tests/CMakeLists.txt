@@ -17,6 +17,7 @@ function(tendril_add_test name)
 endfunction()
 
 add_subdirectory(core)
+add_subdirectory(motion)
 add_subdirectory(host)
 add_subdirectory(apps)
 add_subdirectory(oracle)

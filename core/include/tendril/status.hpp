@@ -18,6 +18,9 @@ enum class Status : u16 {
   OutOfReach = 200,  // no configuration of the links reaches the target
   JointLimit = 201,  // reachable, but only with a joint outside its range
   Singular = 202,    // the Jacobian is singular at this configuration
+
+  // 3xx: motion planning.
+  Infeasible = 300,  // valid input, but no profile or trajectory meets every limit
 };
 
 // Short snake_case name of a code, for logs and machine-readable output.
@@ -28,6 +31,7 @@ constexpr const char* status_name(Status s) {
          : s == Status::OutOfReach         ? "out_of_reach"
          : s == Status::JointLimit         ? "joint_limit"
          : s == Status::Singular           ? "singular"
+         : s == Status::Infeasible         ? "infeasible"
                                            : "unknown";
 }
 
