@@ -157,7 +157,7 @@ struct IkResult {
   Elbow elbow;
   Reach reach;
   LimitViolation<T> limit;  // when status == JointLimit
-  T wrist_distance_m;  // shoulder-to-wrist distance needed (OutOfReach diagnostics)
+  T wrist_distance_m;  // shoulder-to-wrist distance needed (set for OutOfReach only)
   T reach_min_m;       // |L2 - L3|
   T reach_max_m;       // L2 + L3
 };
@@ -178,26 +178,32 @@ inline void ik_candidate(const Model<T>& m, const Vec3<T>& p, T rho, Reach reach
   }
   // Planar coordinates of the wrist (J4) relative to the shoulder (J2), eqs. 18-19 and 31
   // generalised to any fixed theta_end (the paper's eq. 32 misplaces the square root).
-  const T xp2 = sign * rho - m.l4_m * math::cos(m.theta_end_rad);
-  const T yp2 = p[2] - m.l1_m - m.l4_m * math::sin(m.theta_end_rad);
+  // (The parallelogram arm holds theta_end = 0: skip the trigonometry then.)
+  const bool level = m.theta_end_rad == 0;
+  const T end_x = level ? m.l4_m : m.l4_m * math::cos(m.theta_end_rad);
+  const T end_z = level ? static_cast<T>(0) : m.l4_m * math::sin(m.theta_end_rad);
+  const T xp2 = sign * rho - end_x;
+  const T yp2 = p[2] - m.l1_m - end_z;
   const T r2 = xp2 * xp2 + yp2 * yp2;
   out.elbow = elbow;
   out.reach = reach;
-  out.wrist_distance_m = math::sqrt(r2);
   out.reach_min_m = math::fabs(m.l2_m - m.l3_m);
   out.reach_max_m = m.l2_m + m.l3_m;
   T c3 = (r2 - m.l2_m * m.l2_m - m.l3_m * m.l3_m) / (static_cast<T>(2) * m.l2_m * m.l3_m);
   const T reach_tol = static_cast<T>(16) * math::epsilon<T>();
   if (c3 > static_cast<T>(1) + reach_tol || c3 < static_cast<T>(-1) - reach_tol) {
+    out.wrist_distance_m = math::sqrt(r2);
     out.status = Status::OutOfReach;
     return;
   }
+  out.wrist_distance_m = 0;  // only reported for OutOfReach
   c3 = math::clamp(c3, static_cast<T>(-1), static_cast<T>(1));
   const T s3_abs = math::sqrt(static_cast<T>(1) - c3 * c3);
   const T s3 = elbow == Elbow::Down ? -s3_abs : s3_abs;
   const T theta3 = math::atan2(s3, c3);
-  const T theta2 =
-      math::wrap_angle(math::atan2(yp2, xp2) - math::atan2(m.l3_m * s3, m.l2_m + m.l3_m * c3));
+  // theta2 = atan2(yp2, xp2) - atan2(k2, k1) (eq. 30), as one atan2 of the rotated vector.
+  const T k1 = m.l2_m + m.l3_m * c3, k2 = m.l3_m * s3;
+  const T theta2 = math::atan2(yp2 * k1 - xp2 * k2, xp2 * k1 + yp2 * k2);
   out.q = complete(m, theta1, theta2, theta3);
   out.limit = enforce_limits(m, out.q);
   out.status = out.limit.violated ? Status::JointLimit : Status::Ok;
