@@ -41,3 +41,10 @@ drive:                 # section 2.5
   joint_pulley_teeth: 40          # HTD 5M, on the joint axis
   encoder_pulses_per_motor_rev: 11  # Hall sensor on the motor shaft, per channel
   encoder_edges_per_pulse: 4      # quadrature: both edges of both channels
+
+motion:                # planner limits; the paper gives only the motors' speed (section 2.5)
+  axis_accel_deg_s2: 600       # drive-axis acceleration: 1.76 rad/s reached in 0.17 s
+  axis_jerk_deg_s3: 6000       # drive-axis jerk
+  path_accel_mm_s2: 2000       # endpoint acceleration along Cartesian paths
+  path_jerk_mm_s3: 20000       # endpoint jerk along Cartesian paths
+  reduced_speed_mm_s: 250      # endpoint speed in reduced-speed mode (collaborative work)

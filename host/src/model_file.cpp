@@ -127,6 +127,13 @@ worm3dof::Model<double> parse_worm3dof(std::string_view yaml_text, const std::st
   const double edges = m.drive.encoder_edges_per_pulse;
   if (edges != 1 && edges != 2 && edges != 4)
     fail(origin, "drive.encoder_edges_per_pulse", "must be 1, 2 or 4");
+
+  const YAML::Node mo = child(root, origin, "", "motion");
+  m.motion.axis_accel_rad_s2 = positive(mo, origin, "motion", "axis_accel_deg_s2") * k_deg;
+  m.motion.axis_jerk_rad_s3 = positive(mo, origin, "motion", "axis_jerk_deg_s3") * k_deg;
+  m.motion.path_accel_m_s2 = positive(mo, origin, "motion", "path_accel_mm_s2") * 1e-3;
+  m.motion.path_jerk_m_s3 = positive(mo, origin, "motion", "path_jerk_mm_s3") * 1e-3;
+  m.motion.reduced_speed_m_s = positive(mo, origin, "motion", "reduced_speed_mm_s") * 1e-3;
   return m;
 }
 

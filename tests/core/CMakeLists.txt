@@ -3,3 +3,4 @@ tendril_add_test(worm3dof_kinematics_test SOURCES worm3dof_fk_test.cpp worm3dof_
 tendril_add_test(worm3dof_jacobian_test SOURCES worm3dof_jacobian_test.cpp
                  LIBS rapidcheck rapidcheck_gtest)
 tendril_add_test(worm3dof_drive_test SOURCES worm3dof_drive_test.cpp)
+tendril_add_test(worm3dof_trajectory_test SOURCES worm3dof_trajectory_test.cpp)

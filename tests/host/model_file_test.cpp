@@ -39,6 +39,11 @@ void expect_equal(const worm3dof::Model<double>& a, const worm3dof::Model<double
   EXPECT_NEAR(a.drive.joint_pulley_teeth, b.drive.joint_pulley_teeth, tol);
   EXPECT_NEAR(a.drive.encoder_pulses_per_motor_rev, b.drive.encoder_pulses_per_motor_rev, tol);
   EXPECT_NEAR(a.drive.encoder_edges_per_pulse, b.drive.encoder_edges_per_pulse, tol);
+  EXPECT_NEAR(a.motion.axis_accel_rad_s2, b.motion.axis_accel_rad_s2, tol);
+  EXPECT_NEAR(a.motion.axis_jerk_rad_s3, b.motion.axis_jerk_rad_s3, tol);
+  EXPECT_NEAR(a.motion.path_accel_m_s2, b.motion.path_accel_m_s2, tol);
+  EXPECT_NEAR(a.motion.path_jerk_m_s3, b.motion.path_jerk_m_s3, tol);
+  EXPECT_NEAR(a.motion.reduced_speed_m_s, b.motion.reduced_speed_m_s, tol);
 }
 
 TEST(ModelFile, CoreConstantsEqualTheYamlFile) {
@@ -70,7 +75,9 @@ TEST(ModelFile, EveryKeyInTheFileIsKnown) {
       "joints[].max_deg", "canonical_deg", "drive", "drive.supply_v", "drive.max_current_a",
       "drive.gearmotor_no_load_rpm", "drive.gearmotor_rated_torque_nm", "drive.worm_ratio",
       "drive.motor_pulley_teeth", "drive.joint_pulley_teeth",
-      "drive.encoder_pulses_per_motor_rev", "drive.encoder_edges_per_pulse"};
+      "drive.encoder_pulses_per_motor_rev", "drive.encoder_edges_per_pulse", "motion",
+      "motion.axis_accel_deg_s2", "motion.axis_jerk_deg_s3", "motion.path_accel_mm_s2",
+      "motion.path_jerk_mm_s3", "motion.reduced_speed_mm_s"};
   std::set<std::string> seen;
   std::function<void(const YAML::Node&, const std::string&)> walk = [&](const YAML::Node& n,
                                                                        const std::string& path) {

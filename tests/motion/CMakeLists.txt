@@ -1,4 +1,5 @@
 tendril_add_test(scurve_test SOURCES velocity_change_test.cpp scurve_test.cpp otg_test.cpp)
+tendril_add_test(path_test SOURCES path_test.cpp point_mode_test.cpp)
 
 # Minimality against an independent oracle: a linear program (GLPK) over piecewise-constant
 # jerk decides whether any motion reaches the target in a given time.

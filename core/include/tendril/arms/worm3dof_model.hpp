@@ -30,6 +30,17 @@ struct DriveParams {
   T encoder_edges_per_pulse;       // 1: one channel's rising edges; 4: every quadrature edge
 };
 
+// Motion limits the planners use. The paper gives only the motors' speed; accelerations and
+// jerks are this project's conservative choices (docs/kinematics.md), to be tuned per arm.
+template <typename T>
+struct MotionParams {
+  T axis_accel_rad_s2;   // largest drive-axis acceleration a planned motion may ask for
+  T axis_jerk_rad_s3;    // largest drive-axis jerk
+  T path_accel_m_s2;     // endpoint acceleration along Cartesian paths
+  T path_jerk_m_s3;      // endpoint jerk along Cartesian paths
+  T reduced_speed_m_s;   // endpoint speed limit in reduced-speed (collaborative) mode
+};
+
 template <typename T>
 struct Model {
   T l1_m;  // base height: shoulder axis J2 above the base plane (DH d1)
@@ -40,6 +51,7 @@ struct Model {
   Range<T> joint_rad[3];  // theta1..theta3; theta4's range follows from theta_end
   Vec<T, 3> canonical_rad;  // the calibration posture (encoders are reset there)
   DriveParams<T> drive;
+  MotionParams<T> motion;
 };
 
 // The arm of the paper, as in models/worm3dof.yaml.
@@ -65,6 +77,13 @@ constexpr Model<T> default_model() {
           static_cast<T>(40),
           static_cast<T>(11),
           static_cast<T>(4),
+      },
+      MotionParams<T>{
+          math::deg_to_rad<T>(600),
+          math::deg_to_rad<T>(6000),
+          static_cast<T>(2.0),
+          static_cast<T>(20.0),
+          static_cast<T>(0.250),
       },
   };
 }

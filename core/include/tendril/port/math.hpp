@@ -34,18 +34,21 @@ inline float sin(float x) { return __builtin_sin(x); }
 inline float cos(float x) { return __builtin_cos(x); }
 inline float atan2(float y, float x) { return __builtin_atan2(y, x); }
 inline float fabs(float x) { return __builtin_fabs(x); }
+inline float cbrt(float x) { return __builtin_cbrt(x); }
 #else
 inline float sqrt(float x) { return __builtin_sqrtf(x); }
 inline float sin(float x) { return __builtin_sinf(x); }
 inline float cos(float x) { return __builtin_cosf(x); }
 inline float atan2(float y, float x) { return __builtin_atan2f(y, x); }
 inline float fabs(float x) { return __builtin_fabsf(x); }
+inline float cbrt(float x) { return __builtin_cbrtf(x); }
 #endif
 inline double sqrt(double x) { return __builtin_sqrt(x); }
 inline double sin(double x) { return __builtin_sin(x); }
 inline double cos(double x) { return __builtin_cos(x); }
 inline double atan2(double y, double x) { return __builtin_atan2(y, x); }
 inline double fabs(double x) { return __builtin_fabs(x); }
+inline double cbrt(double x) { return __builtin_cbrt(x); }
 
 inline bool isfinite(float x) { return __builtin_isfinite(x); }
 inline bool isfinite(double x) { return __builtin_isfinite(x); }
