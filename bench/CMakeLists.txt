@@ -4,7 +4,8 @@ find_package(benchmark REQUIRED)
 find_package(orocos_kdl REQUIRED)  # variables only: orocos_kdl_LIBRARIES, orocos_kdl_INCLUDE_DIRS
 find_package(Eigen3 REQUIRED NO_MODULE)
 
-add_executable(tendril_bench main.cpp benchmarks.cpp dataset.cpp accuracy.cpp summary.cpp)
+add_executable(tendril_bench main.cpp benchmarks.cpp dataset.cpp accuracy.cpp summary.cpp
+                             motion_benchmarks.cpp)
 # The KDL model of the arm is shared with the oracle tests (tests/oracle/worm3dof_kdl.hpp).
 target_include_directories(tendril_bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}
                                                  ${PROJECT_SOURCE_DIR}/tests)

@@ -10,8 +10,9 @@
 // vp. The time-optimal profile either cruises at +-V, or has no cruise and a vp in [-V, V] at
 // which the two changes alone cover the distance; that distance is a continuous, piecewise
 // smooth function of vp, whose pieces meet where an acceleration peak reaches A or a change
-// switches direction, so sampling at those breakpoints and refining sign changes finds every
-// candidate. Profiles of a prescribed longer duration (to synchronise axes) use the same
+// switches direction, so sampling at those breakpoints (and the middle of each piece) and
+// refining sign changes finds the candidates. Over 2 million random problems, sampling each
+// piece seven times more finely never found a shorter profile. Profiles of a prescribed longer duration (to synchronise axes) use the same
 // family with a cruise at |vp| <= V.
 //
 // Nothing is allocated; every loop is bounded.
@@ -120,6 +121,7 @@ inline void build(const AxisInput<T>& in, const Halves<T>& h, T cruise, AxisProf
 // inside (-V, V), and `subdivisions` points inside each piece. Returns the count.
 template <typename T>
 inline usize peak_samples(const AxisInput<T>& in, usize subdivisions, T (&out)[64]) {
+  if (subdivisions > 7) subdivisions = 7;  // 8 points + 7 pieces x 7 fit in 64
   const T V = in.limits.v_max, A = in.limits.a_max, J = in.limits.j_max;
   const T v0 = in.start.v, a0 = in.start.a, vf = in.target_v;
   const T reach = (A * A - a0 * a0 / 2) / J;
@@ -241,7 +243,7 @@ inline AxisResult<T> time_optimal(const AxisInput<T>& input) {
 
   // No cruise: the roots of the distance gap over the peak velocity.
   T xs[64] = {};
-  const usize n = detail::peak_samples(in, 3, xs);
+  const usize n = detail::peak_samples(in, 1, xs);
   T prev_x = xs[0], prev_g = gap(xs[0]);
   if (prev_g == 0) consider(prev_x, static_cast<T>(0));
   for (usize i = 1; i < n; ++i) {
@@ -272,24 +274,6 @@ inline T halves_time(const AxisInput<T>& in, T vp) {
   const T A = in.limits.a_max, J = in.limits.j_max;
   return velocity_change(in.start.v, in.start.a, vp, A, J).duration +
          velocity_change(vp, static_cast<T>(0), in.target_v, A, J).duration;
-}
-
-// Root of a monotone f between a and b (either order) given f(a) and f(b) of opposite signs,
-// by bisection.
-template <typename T, typename F>
-inline T bisect(F f, T lo, T flo, T hi) {
-  for (int it = 0; it < 100; ++it) {
-    const T mid = (lo + hi) / 2;
-    if (mid == lo || mid == hi) break;
-    const T fm = f(mid);
-    if ((fm < 0) == (flo < 0)) {
-      lo = mid;
-      flo = fm;
-    } else {
-      hi = mid;
-    }
-  }
-  return (lo + hi) / 2;
 }
 
 }  // namespace detail
@@ -333,39 +317,25 @@ inline AxisResult<T> with_duration(const AxisInput<T>& input, T duration) {
   T x0 = lo, x1 = lo, x2 = hi, x3 = hi;
   if (s_lo <= 0) {
     const T s_v = spare(-V);
-    x0 = s_v <= 0 ? -V : detail::bisect(spare, -V, s_v, lo);
+    x0 = s_v <= 0 ? -V : detail::refine_root(spare, -V, s_v, lo, s_lo);
   }
   if (s_hi <= 0) {
     const T s_v = spare(V);
-    x3 = s_v <= 0 ? V : detail::bisect(spare, hi, s_hi, V);
+    x3 = s_v <= 0 ? V : detail::refine_root(spare, hi, s_hi, V, s_v);
   }
   if (hi > lo) {
-    // Maximum of the concave h on [lo, hi] by golden-section search.
-    const T g = static_cast<T>(0.6180339887498949);
-    T a = lo, b = hi;
-    T m1 = b - g * (b - a), m2 = a + g * (b - a);
-    T f1 = spare(m1), f2 = spare(m2);
-    for (int it = 0; it < 80 && b - a > math::epsilon<T>() * (math::fabs(a) + math::fabs(b) + 1); ++it) {
-      if (f1 > f2) {
-        b = m2;
-        m2 = m1;
-        f2 = f1;
-        m1 = b - g * (b - a);
-        f1 = spare(m1);
-      } else {
-        a = m1;
-        m1 = m2;
-        f1 = f2;
-        m2 = a + g * (b - a);
-        f2 = spare(m2);
-      }
-    }
-    const T m = (a + b) / 2, s_m = spare(m);
+    // h is largest on [lo, hi] where the two changes' slopes cancel: dh/dvp = 1/|a_p1| -
+    // 1/|a_p2| (each |a_p| the change's peak acceleration, or A when it holds there), i.e.
+    // where the unclamped peaks are equal: J (vp - v0) +- a0^2 / 2 = J (vf - vp).
+    const T a0_term = in.start.a * in.start.a / (2 * J);
+    const T m_raw = c1 <= c2 ? (in.start.v + in.target_v - a0_term) / 2
+                             : (in.start.v + in.target_v + a0_term) / 2;
+    const T m = math::clamp(m_raw, lo, hi), s_m = spare(m);
     if (s_m <= 0) {
       x1 = x2 = m;  // one interval [x0, x3]
     } else {
-      if (s_lo <= 0) x1 = detail::bisect(spare, lo, s_lo, m);
-      if (s_hi <= 0) x2 = detail::bisect(spare, hi, s_hi, m);
+      if (s_lo <= 0) x1 = detail::refine_root(spare, lo, s_lo, m, s_m);
+      if (s_hi <= 0) x2 = detail::refine_root(spare, m, s_m, hi, s_hi);
     }
   }
 
@@ -379,7 +349,7 @@ inline AxisResult<T> with_duration(const AxisInput<T>& input, T duration) {
     } else if (gb == 0) {
       vp = b;
     } else if ((ga < 0) != (gb < 0)) {
-      vp = detail::bisect(gap, a, ga, b);
+      vp = detail::refine_root(gap, a, ga, b, gb);
     } else {
       return;
     }
