@@ -1,0 +1,24 @@
+# The `tendril` command-line program (docs/cli.md). Everything but main() is a library so that
+# tests/apps can test its pieces directly as well as through the executable.
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json REQUIRED)
+
+add_library(tendril_cli STATIC
+  arm_select.cpp
+  cmd_fk.cpp
+  cmd_ik.cpp
+  cmd_info.cpp
+  cmd_jacobian.cpp
+  error.cpp
+  joint_input.cpp
+  numbers.cpp
+  output.cpp
+  posture.cpp)
+target_include_directories(tendril_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(tendril_cli PUBLIC tendril::host tendril::core CLI11::CLI11
+                      nlohmann_json::nlohmann_json)
+
+add_executable(tendril main.cpp)
+target_link_libraries(tendril PRIVATE tendril_cli tendril::host tendril::core CLI11::CLI11
+                      nlohmann_json::nlohmann_json)
+target_compile_definitions(tendril PRIVATE TENDRIL_VERSION="${PROJECT_VERSION}")

@@ -1,0 +1,16 @@
+# Tests of the `tendril` program: most run the built executable and check what it prints and
+# its exit code; cli_units_test links the program's library directly.
+find_package(nlohmann_json REQUIRED)
+
+tendril_add_test(tendril_cli_test
+  SOURCES cli_runner.cpp cli_info_test.cpp cli_fk_test.cpp cli_ik_test.cpp
+          cli_jacobian_test.cpp cli_errors_test.cpp
+  LIBS nlohmann_json::nlohmann_json)
+target_compile_definitions(tendril_cli_test PRIVATE
+  TENDRIL_CLI="$<TARGET_FILE:tendril>"
+  TENDRIL_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
+add_dependencies(tendril_cli_test tendril)
+
+tendril_add_test(tendril_cli_units_test
+  SOURCES cli_units_test.cpp
+  LIBS tendril_cli)
