@@ -16,7 +16,7 @@ int main() {
   const worm3dof::Joints<double> q = worm3dof::complete(arm, 0.0, 90 * deg, -90 * deg);
 
   const worm3dof::SingularityReport<double> s = worm3dof::singularity(arm, q);
-  std::printf("det J = %.5f m^2 (sin theta3 %.3f, %.0f mm from the base axis)\n", s.determinant,
+  std::printf("det J = %.5f m^3 (sin theta3 %.3f, %.0f mm from the base axis)\n", s.determinant,
               s.sin_theta3, s.axis_distance_m * 1e3);
 
   worm3dof::Joints<double> qd{};

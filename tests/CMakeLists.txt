@@ -18,6 +18,7 @@ endfunction()
 
 add_subdirectory(core)
 add_subdirectory(motion)
+add_subdirectory(control)
 add_subdirectory(host)
 add_subdirectory(apps)
 add_subdirectory(oracle)

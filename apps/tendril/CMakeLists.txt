@@ -9,6 +9,7 @@ add_library(tendril_cli STATIC
   cmd_ik.cpp
   cmd_info.cpp
   cmd_jacobian.cpp
+  cmd_profile.cpp
   error.cpp
   joint_input.cpp
   numbers.cpp

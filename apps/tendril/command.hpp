@@ -53,5 +53,6 @@ Command add_info_command(CLI::App& app);
 Command add_fk_command(CLI::App& app);
 Command add_ik_command(CLI::App& app);
 Command add_jacobian_command(CLI::App& app);
+Command add_profile_command(CLI::App& app);
 
 }  // namespace tendril::cli

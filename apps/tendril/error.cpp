@@ -26,7 +26,7 @@ CliError::CliError(int code, std::string name, std::string message, int exit_cod
 
 CliError CliError::from_status(Status s, std::string message, nlohmann::ordered_json details) {
   const int code = status_code(s);
-  const int exit_code = code >= 200 && code < 300 ? k_exit_kinematics : k_exit_input;
+  const int exit_code = code >= 200 && code < 400 ? k_exit_kinematics : k_exit_input;
   return CliError(code, status_name(s), std::move(message), exit_code, std::move(details));
 }
 

@@ -22,7 +22,7 @@ enum class CliCode : int {
 enum ExitCode : int {
   k_exit_ok = 0,
   k_exit_input = 1,       // usage error or invalid input (codes 1xx)
-  k_exit_kinematics = 2,  // the request is well formed but the arm cannot do it (codes 2xx)
+  k_exit_kinematics = 2,  // well formed, but the arm or the limits cannot do it (2xx, 3xx)
   k_exit_model = 3,       // the model could not be loaded (code 900)
   k_exit_internal = 4,    // internal error (code 999)
 };

@@ -82,10 +82,11 @@ int run(int argc, char** argv) {
   app.set_version_flag("--version", std::string("tendril ") + TENDRIL_VERSION);
   app.require_subcommand(1);
   app.footer(
-      "Exit codes: 0 ok, 1 usage or input error, 2 kinematic failure, 3 model file "
+      "Exit codes: 0 ok, 1 usage or input error, 2 kinematic or motion failure, 3 model file "
       "error, 4 internal error. Details in docs/cli.md.");
   const std::vector<Command> commands = {add_info_command(app), add_fk_command(app),
-                                         add_ik_command(app), add_jacobian_command(app)};
+                                         add_ik_command(app), add_jacobian_command(app),
+                                         add_profile_command(app)};
 
   const std::vector<std::string> args = guard_negative_numbers(argc, argv);
   std::vector<const char*> ptrs;

@@ -4,7 +4,7 @@ find_package(nlohmann_json REQUIRED)
 
 tendril_add_test(tendril_cli_test
   SOURCES cli_runner.cpp cli_info_test.cpp cli_fk_test.cpp cli_ik_test.cpp
-          cli_jacobian_test.cpp cli_errors_test.cpp
+          cli_jacobian_test.cpp cli_errors_test.cpp cli_profile_test.cpp
   LIBS nlohmann_json::nlohmann_json)
 target_compile_definitions(tendril_cli_test PRIVATE
   TENDRIL_CLI="$<TARGET_FILE:tendril>"

@@ -308,7 +308,7 @@ struct SingularityReport {
   bool singular;          // either condition below holds
   bool elbow_straight;    // |sin theta3| below tolerance: links 2 and 3 aligned or folded
   bool on_base_axis;      // endpoint over the base axis: theta1 is undetermined
-  T determinant;          // det J (m^2)
+  T determinant;          // det J (m^3: three length rows)
   T sin_theta3;           // distance from the elbow singularity
   T axis_distance_m;      // |R|, distance from the base-axis singularity
 };
