@@ -1,4 +1,6 @@
-# Compiles and links core_on_avr.cpp for the ATmega2560 and prints the image size.
+# Compiles and links one translation unit (SRC) of core code for the ATmega2560 and prints the
+# image size. Invoked as: cmake -DAVR_GXX=... -DAVR_SIZE=... -DSRC=... -DINCLUDE=... -DOUT=...
+# -P build_core_on_avr.cmake
 execute_process(
   COMMAND ${AVR_GXX} -mmcu=atmega2560 -std=gnu++14 -Os -fno-exceptions -fno-rtti -Wall -Wextra
           -Werror -ffunction-sections -fdata-sections -Wl,--gc-sections -I ${INCLUDE} ${SRC}
@@ -8,4 +10,5 @@ if(NOT rc EQUAL 0)
   message(FATAL_ERROR "the core does not build for the ATmega2560:\n${out}${err}")
 endif()
 execute_process(COMMAND ${AVR_SIZE} -A ${OUT} OUTPUT_VARIABLE size)
-message(STATUS "core_on_avr.elf (float FK, IK, Jacobian, statics, drive mapping):\n${size}")
+get_filename_component(name ${OUT} NAME)
+message(STATUS "${name}:\n${size}")

@@ -1,10 +1,14 @@
 // Instantiates the portable core's templates in float for the ATmega2560, so that template
 // bodies (not only declarations) are compiled and linked by avr-g++ 5.4 against avr-libc.
+// Motion planning is included: S-curves, synchronisation, Cartesian paths and their checks.
 // The results are written to volatile storage so that nothing is optimised away; the size of
 // the linked image is reported by the test.
 #include "tendril/arms/worm3dof.hpp"
 #include "tendril/arms/worm3dof_drive.hpp"
+#include "tendril/arms/worm3dof_trajectory.hpp"
 #include "tendril/kin/dh.hpp"
+#include "tendril/motion/otg.hpp"
+#include "tendril/motion/point_mode.hpp"
 #include "tendril/math/vec.hpp"
 #include "tendril/status.hpp"
 
@@ -35,7 +39,38 @@ int main() {
   const Vec3<float> rates = axis_rates(qd);
   const Vec3<float> a = axis_from_control(control_angles(ik.q));
 
-  g_sink = e.p_m[0] + h.m[0][3] + hd.m[1][3] + jg.m[2][1] + ik.q[1] + static_cast<float>(n) +
+  // Motion: a synchronised joint move, a square at reduced speed checked against the drives,
+  // point mode, and one cycle of the online generator.
+  motion::Trajectory<float, 3> move{};
+  const motion::CalculationError ce = joint_move(q, ik.q, axis_motion_limits(m), move);
+  const Joints<float> mid = joint_move_at(m, move, move.duration / 2);
+  motion::Path<float, 5> sq;
+  motion::square(e.p_m, Vec3<float>{{0, 1, 0}}, Vec3<float>{{0, 0, 1}}, 0.1f, sq);
+  motion::CartesianTrajectory<float, 5> traj;
+  const TrajectoryCheck<float> tc = plan_within_limits(
+      m, sq, motion::Timing::SCurve,
+      motion::PathLimits<float>{m.motion.reduced_speed_m_s, m.motion.path_accel_m_s2,
+                                m.motion.path_jerk_m_s3},
+      axis_motion_limits(m), 0.01f, traj);
+  motion::PointMode<float> pm;
+  pm.reset(e.p_m);
+  pm.set_target(pm.stepped(2, 0.01f));
+  const Vec3<float>& pt = pm.update(0.001f, 0.25f, 2.0f);
+  motion::Generator<float, 3> otg(0.001f);
+  motion::Input<float, 3> in{};
+  for (usize i = 0; i < 3; ++i) {
+    in.target_position[i] = a[i];
+    in.max_velocity[i] = 1.7f;
+    in.max_acceleration[i] = 10.0f;
+    in.max_jerk[i] = 100.0f;
+  }
+  in.synchronize = true;
+  motion::Output<float, 3> out{};
+  const motion::Result res = otg.update(in, out);
+
+  g_sink = static_cast<float>(status_code(ce.status)) + mid[1] + tc.peak_ratio + pt[2] +
+           out.new_position[0] + static_cast<float>(res) + traj.duration() +
+           e.p_m[0] + h.m[0][3] + hd.m[1][3] + jg.m[2][1] + ik.q[1] + static_cast<float>(n) +
            j.m[0][0] + s.determinant + qd[0] + ta[1] + rates[2] + a[2] +
            counts_from_axis_angle(m, a[1]) + max_axis_speed_rad_s(m) + max_axis_torque_nm(m) +
            determinant(j) + static_cast<float>(status_code(vs)) +
