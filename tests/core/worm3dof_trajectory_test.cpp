@@ -145,5 +145,25 @@ TEST(Worm3dofTrajectory, JointMoveIsSynchronisedInDriveAxes) {
   }
 }
 
+TEST(Worm3dofTrajectory, PointModeRefusesStepsOutOfTheWorkspace) {
+  const auto m = default_model<double>();
+  motion::PointMode<double> pm;
+  pm.reset(k_centre);
+  // Up in 10 mm steps: fine until the arm is stretched out of its elbow range.
+  int accepted = 0;
+  IkResult<double> r{};
+  for (int k = 0; k < 100; ++k) {
+    r = point_mode_step(m, pm, 2, 0.010);
+    if (r.status != Status::Ok) break;
+    ++accepted;
+  }
+  EXPECT_GT(accepted, 5);
+  EXPECT_LT(accepted, 100);
+  EXPECT_NE(r.status, Status::Ok);
+  // The refused step left the target where it was, and that target is reachable.
+  EXPECT_NEAR(pm.target()[2], 0.600 + 0.010 * accepted, 1e-12);
+  EXPECT_EQ(inverse(m, pm.target()).status, Status::Ok);
+}
+
 }  // namespace
 }  // namespace tendril::worm3dof

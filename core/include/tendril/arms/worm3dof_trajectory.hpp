@@ -11,6 +11,7 @@
 #include "tendril/arms/worm3dof_model.hpp"
 #include "tendril/motion/cartesian_trajectory.hpp"
 #include "tendril/motion/otg.hpp"
+#include "tendril/motion/point_mode.hpp"
 #include "tendril/port/math.hpp"
 #include "tendril/status.hpp"
 
@@ -179,6 +180,18 @@ inline Joints<T> joint_move_at(const Model<T>& m, const motion::Trajectory<T, 3>
   T p[3], v[3], a[3];
   tr.at_time(t, p, v, a);
   return joints_from_control(m, control_from_axis(Vec3<T>{{p[0], p[1], p[2]}}));
+}
+
+// Point mode on this arm: steps the target by `step_m` along axis 0..2 (x, y, z) only if the
+// new target is reachable inside the joint ranges; otherwise the target stays and the IK
+// result says why (the joint, its value and its range, or the reach).
+template <typename T>
+inline IkResult<T> point_mode_step(const Model<T>& m, motion::PointMode<T>& pm, usize axis,
+                                   T step_m) {
+  const Vec3<T> next = pm.stepped(axis, step_m);
+  const IkResult<T> r = inverse(m, next);
+  if (r.status == Status::Ok) pm.set_target(next);
+  return r;
 }
 
 }  // namespace worm3dof
