@@ -99,14 +99,39 @@ inline CalculationError calculate(const Input<T, N>& in, Trajectory<T, N>& out) 
   }
   if (!in.synchronize || N == 1) return CalculationError{Status::Ok, 0, AxisFault::None};
 
-  // Synchronise. Usually every other axis can take the slowest one's duration; when an axis
-  // that starts or ends moving has that duration blocked, try longer ones (doubling the
-  // extension), then bisect back to the shortest that works.
+  // Synchronise. Usually every other axis can take the slowest one's duration. An axis that
+  // starts or ends moving may have that duration blocked; a blocked interval of durations can
+  // only end at the duration of another profile of that axis's family (scurve.hpp), so those
+  // are tried in ascending order. Should none fit (rounding at an interval's end), longer
+  // durations are searched, doubling the extension, then bisected back.
   Trajectory<T, N> trial = out;
   if (detail::fit_all(in, out.duration, slowest, trial)) {
     trial.duration = out.duration;
     out = trial;
     return CalculationError{Status::Ok, 0, AxisFault::None};
+  }
+  T cands[8 * N];
+  usize nc = 0;
+  for (usize i = 0; i < N; ++i) {
+    T c[8];
+    const usize k = detail::candidate_durations(detail::axis_input(in, i), c);
+    for (usize j = 0; j < k; ++j)
+      if (c[j] > out.duration) cands[nc++] = c[j];
+  }
+  for (usize i = 1; i < nc; ++i)
+    for (usize k = i; k > 0 && cands[k] < cands[k - 1]; --k) {
+      const T t = cands[k];
+      cands[k] = cands[k - 1];
+      cands[k - 1] = t;
+    }
+  const T nudge = static_cast<T>(1) + static_cast<T>(64) * math::epsilon<T>();
+  for (usize i = 0; i < nc; ++i) {
+    const T d = cands[i] * nudge;
+    if (detail::fit_all(in, d, N, trial)) {
+      trial.duration = d;
+      out = trial;
+      return CalculationError{Status::Ok, 0, AxisFault::None};
+    }
   }
   T lo = out.duration, hi = out.duration;
   T step = out.duration * static_cast<T>(1e-6) + static_cast<T>(1e-9f);

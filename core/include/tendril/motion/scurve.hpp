@@ -10,9 +10,9 @@
 // vp. The time-optimal profile either cruises at +-V, or has no cruise and a vp in [-V, V] at
 // which the two changes alone cover the distance; that distance is a continuous, piecewise
 // smooth function of vp, whose pieces meet where an acceleration peak reaches A or a change
-// switches direction, so sampling at those breakpoints (and the middle of each piece) and
-// refining sign changes finds the candidates. Over 2 million random problems, sampling each
-// piece seven times more finely never found a shorter profile. Profiles of a prescribed longer duration (to synchronise axes) use the same
+// switches direction, so sampling at those breakpoints and refining sign changes finds the
+// candidates. Over 2 million random problems, sampling each piece eight times more finely never
+// found a shorter profile (and the LP test in tests/motion checks minimality independently). Profiles of a prescribed longer duration (to synchronise axes) use the same
 // family with a cruise at |vp| <= V.
 //
 // Nothing is allocated; every loop is bounded.
@@ -209,6 +209,56 @@ inline AxisInput<T> clamped(AxisInput<T> in) {
 
 }  // namespace detail
 
+namespace detail {
+
+// Calls visit(vp, cruise_s, time_s) for every profile of the family that reaches the target:
+// cruises at +-V where the changes alone fall short, and every peak velocity at which they
+// cover the distance exactly. `in` must be valid and clamped.
+template <typename T, typename Visit>
+inline void for_each_candidate(const AxisInput<T>& in, Visit visit) {
+  const T V = in.limits.v_max;
+  const T dp = in.target_p - in.start.p;
+  auto gap = [&](T vp) { return halves(in, vp).distance - dp; };
+  auto zero_cruise = [&](T vp) { visit(vp, static_cast<T>(0), halves(in, vp).time); };
+
+  // Cruising at the velocity limit, either way.
+  const T g_hi = gap(V), g_lo = gap(-V);
+  if (g_hi <= 0) visit(V, -g_hi / V, halves(in, V).time - g_hi / V);
+  if (g_lo >= 0) visit(-V, g_lo / V, halves(in, -V).time + g_lo / V);
+
+  // No cruise: the roots of the distance gap over the peak velocity, bracketed between the
+  // breakpoints (the ends -V and V are the first and last of them).
+  T xs[64] = {};
+  const usize n = peak_samples(in, 0, xs);
+  T prev_x = xs[0], prev_g = g_lo;
+  if (prev_g == 0) zero_cruise(prev_x);
+  for (usize i = 1; i < n; ++i) {
+    const T x = xs[i], g = i + 1 == n ? g_hi : gap(x);
+    if (g == 0) {
+      zero_cruise(x);
+    } else if ((g < 0) != (prev_g < 0) && prev_g != 0) {
+      zero_cruise(refine_root(gap, prev_x, prev_g, x, g));
+    }
+    prev_x = x;
+    prev_g = g;
+  }
+}
+
+// The durations of every profile of the family that reaches the target (at most 8, unsorted).
+// A synchronised duration can only be blocked up to one of these (otg.hpp). Returns the count;
+// 0 for invalid input.
+template <typename T>
+inline usize candidate_durations(const AxisInput<T>& input, T (&out)[8]) {
+  if (validate(input) != AxisFault::None) return 0;
+  usize n = 0;
+  for_each_candidate(clamped(input), [&](T, T, T time) {
+    if (n < 8) out[n++] = time;
+  });
+  return n;
+}
+
+}  // namespace detail
+
 // The time-optimal profile for one axis.
 template <typename T>
 inline AxisResult<T> time_optimal(const AxisInput<T>& input) {
@@ -219,43 +269,16 @@ inline AxisResult<T> time_optimal(const AxisInput<T>& input) {
     return r;
   }
   const AxisInput<T> in = detail::clamped(input);
-  const T V = in.limits.v_max;
-  const T dp = in.target_p - in.start.p;
-  auto gap = [&](T vp) { return detail::halves(in, vp).distance - dp; };
-
   bool found = false;
   T best_time = 0, best_vp = 0, best_cruise = 0;
-  auto consider = [&](T vp, T cruise) {
-    const detail::Halves<T> h = detail::halves(in, vp);
-    const T time = h.time + cruise;
+  detail::for_each_candidate(in, [&](T vp, T cruise, T time) {
     if (!found || time < best_time) {
       found = true;
       best_time = time;
       best_vp = vp;
       best_cruise = cruise;
     }
-  };
-
-  // Cruising at the velocity limit, either way.
-  const T g_hi = gap(V), g_lo = gap(-V);
-  if (g_hi <= 0) consider(V, -g_hi / V);
-  if (g_lo >= 0) consider(-V, g_lo / V);
-
-  // No cruise: the roots of the distance gap over the peak velocity.
-  T xs[64] = {};
-  const usize n = detail::peak_samples(in, 1, xs);
-  T prev_x = xs[0], prev_g = gap(xs[0]);
-  if (prev_g == 0) consider(prev_x, static_cast<T>(0));
-  for (usize i = 1; i < n; ++i) {
-    const T x = xs[i], g = gap(x);
-    if (g == 0) {
-      consider(x, static_cast<T>(0));
-    } else if ((g < 0) != (prev_g < 0) && prev_g != 0) {
-      consider(detail::refine_root(gap, prev_x, prev_g, x, g), static_cast<T>(0));
-    }
-    prev_x = x;
-    prev_g = g;
-  }
+  });
   if (!found) {  // cannot happen for valid input: the gap is continuous and changes sign
     r.status = Status::Infeasible;
     r.fault = AxisFault::NoProfile;
