@@ -123,7 +123,9 @@ bool print_summary(std::ostream& out, const RecordingReporter& rec, const Accura
 
   const bool ours_ok = acc.ours_double.rate() == 1 && acc.ours_float.rate() == 1;
   if (!ours_ok) out << "FAILED: worm3dof::inverse missed reachable targets\n";
-  return ours_ok;
+
+  const bool lingxtend_ok = print_lingxtend_summary(out, rec);
+  return ours_ok && lingxtend_ok;
 }
 
 }  // namespace tendril::bench

@@ -41,4 +41,9 @@ class RecordingReporter : public benchmark::BenchmarkReporter {
 // timing one: timings never fail the run).
 bool print_summary(std::ostream& out, const RecordingReporter& rec, const Accuracy& acc);
 
+// The LingXtend section of the summary (bench/lingxtend_bench.cpp): times, the closed-form IK
+// family's speed-up over the paper's 1 mm sweep, and their agreement on the same targets.
+// Returns false when they disagree.
+bool print_lingxtend_summary(std::ostream& out, const RecordingReporter& rec);
+
 }  // namespace tendril::bench

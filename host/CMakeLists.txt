@@ -2,7 +2,7 @@ find_package(yaml-cpp REQUIRED)
 
 # The model files are compiled into the host library so that the built-in arms need no files
 # at run time; `--model FILE` loads another copy.
-set(TENDRIL_MODELS worm3dof)
+set(TENDRIL_MODELS worm3dof lingxtend)
 set(embedded_cpp ${CMAKE_CURRENT_BINARY_DIR}/embedded_models.cpp)
 set(model_files)
 foreach(name IN LISTS TENDRIL_MODELS)
@@ -13,7 +13,8 @@ add_custom_command(
   COMMAND ${CMAKE_COMMAND} -DOUT=${embedded_cpp} -DMODELS_DIR=${PROJECT_SOURCE_DIR}/models
           "-DNAMES=${TENDRIL_MODELS}" -P ${PROJECT_SOURCE_DIR}/cmake/embed_models.cmake
   DEPENDS ${model_files} ${PROJECT_SOURCE_DIR}/cmake/embed_models.cmake
-  COMMENT "Embedding arm models")
+  COMMENT "Embedding arm models"
+  VERBATIM)  # keeps the ';' of the NAMES list away from the shell
 
 add_library(tendril_host
   src/model_file.cpp

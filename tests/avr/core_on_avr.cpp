@@ -3,6 +3,10 @@
 // Motion planning is included: S-curves, synchronisation, Cartesian paths and their checks.
 // The results are written to volatile storage so that nothing is optimised away; the size of
 // the linked image is reported by the test.
+#include "tendril/arms/lingxtend.hpp"
+#include "tendril/arms/lingxtend_ik.hpp"
+#include "tendril/arms/lingxtend_ik_choose.hpp"
+#include "tendril/arms/lingxtend_ik_sweep.hpp"
 #include "tendril/arms/worm3dof.hpp"
 #include "tendril/arms/worm3dof_drive.hpp"
 #include "tendril/arms/worm3dof_trajectory.hpp"
@@ -75,5 +79,37 @@ int main() {
            counts_from_axis_angle(m, a[1]) + max_axis_speed_rad_s(m) + max_axis_torque_nm(m) +
            determinant(j) + static_cast<float>(status_code(vs)) +
            (status_name(ik.status)[0] == 'o' ? 1.0f : 0.0f);
+
+  // LingXtend: FK, pose, Jacobian, singularities, rates, the IK family, a member, full poses by
+  // heading, the chooser and the reference sweep (into a small buffer).
+  namespace lx = tendril::lingxtend;
+  constexpr lx::Model<float> lm = lx::default_model<float>();
+  const float lv = static_cast<float>(g_counts) * 1e-3f;  // 1, but not known at compile time
+  const lx::Inputs<float> lq{{0.2f * lv, 0.6f * lv, 0.3f, -0.5f, 0.2f, 0.1f}};
+  const lx::Endpoint<float> le = lx::forward(lm, lq);
+  Mat4<float> lh{};
+  const Status lps = lx::pose(lm, lq, lh);
+  lx::Mat6<float> lj{};
+  const Status ljs = lx::jacobian(lm, lq, lj);
+  const lx::SingularityReport<float> ls = lx::singularity(lm, lq);
+  lx::Inputs<float> lqd{};
+  const Status lrs = lx::input_rates(lm, lq, Vec3<float>{{0.1f, 0.0f, 0.0f}},
+                                     Vec3<float>{{0.0f, 0.0f, 0.1f}}, lqd);
+  const lx::Target<float> lt{le.p_m, lq[4], lq[5]};
+  const lx::IkFamily<float> lf = lx::solve(lm, lt);
+  const lx::Member<float> lmb = lx::member(lm, lf, 0.2f * lv, lx::Elbow::Negative);
+  lx::Inputs<float> lhd[2];
+  const usize lnh = lx::members_at_heading(lm, lf, le.heading_rad, lhd);
+  const lx::Choice<float> lc =
+      lx::inverse(lm, lt, lx::ChooseOptions<float>{lx::Policy::Nearest, lq, 0.0f});
+  const lx::Choice<float> lc2 =
+      lx::choose(lm, lf, lx::ChooseOptions<float>{lx::Policy::MostClearance, lq, 0.0f});
+  lx::SweepSolution<float> lsw[4];
+  const lx::SweepResult lsr = lx::sweep(lm, lt, lsw);
+  g_sink = g_sink + le.p_m[0] + lh.m[0][3] + lj.m[2][0] + ls.determinant + lqd[0] +
+           static_cast<float>(lf.count) + lmb.q[2] + static_cast<float>(lnh) + lc.q[0] +
+           lc2.cost + static_cast<float>(lsr.found) + lx::clearance(lm, lq) +
+           static_cast<float>(status_code(lps) + status_code(ljs) + status_code(lrs)) +
+           (lx::constraint_name(lf.limit.constraint)[0] == 'n' ? 1.0f : 0.0f);
   return 0;
 }

@@ -4,3 +4,5 @@ tendril_add_test(worm3dof_jacobian_test SOURCES worm3dof_jacobian_test.cpp
                  LIBS rapidcheck rapidcheck_gtest)
 tendril_add_test(worm3dof_drive_test SOURCES worm3dof_drive_test.cpp)
 tendril_add_test(worm3dof_trajectory_test SOURCES worm3dof_trajectory_test.cpp)
+tendril_add_test(lingxtend_kinematics_test SOURCES lingxtend_fk_test.cpp lingxtend_jacobian_test.cpp)
+tendril_add_test(lingxtend_ik_test SOURCES lingxtend_ik_test.cpp lingxtend_ik_sweep_test.cpp)

@@ -2,3 +2,7 @@ find_package(yaml-cpp REQUIRED)
 tendril_add_test(model_file_test SOURCES model_file_test.cpp LIBS tendril::host yaml-cpp)
 target_compile_definitions(model_file_test PRIVATE
   TENDRIL_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
+tendril_add_test(lingxtend_model_file_test SOURCES lingxtend_model_file_test.cpp
+                 LIBS tendril::host yaml-cpp)
+target_compile_definitions(lingxtend_model_file_test PRIVATE
+  TENDRIL_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")

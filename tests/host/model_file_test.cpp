@@ -135,6 +135,7 @@ TEST(ModelFile, BadFilesNameTheKey) {
 TEST(ModelFile, UnknownArmAndMissingFile) {
   EXPECT_THROW(builtin_model_text("scara"), ModelError);
   EXPECT_THROW(load_worm3dof_file("/nonexistent/arm.yaml"), ModelError);
+  EXPECT_THROW(load_worm3dof_file(TENDRIL_MODELS_DIR), ModelError);  // a directory
   const auto names = builtin_arm_names();
   EXPECT_NE(std::find(names.begin(), names.end(), "worm3dof"), names.end());
 }

@@ -6,6 +6,7 @@
 #include <string_view>
 #include <vector>
 
+#include "tendril/arms/lingxtend_model.hpp"
 #include "tendril/arms/worm3dof_model.hpp"
 
 namespace tendril::host {
@@ -32,5 +33,17 @@ worm3dof::Model<double> builtin_worm3dof();
 
 // Reads and parses a model file from disk.
 worm3dof::Model<double> load_worm3dof_file(const std::string& path);
+
+// Parses a lingxtend model. `origin` names the text in error messages (a path or "built-in").
+// Converts to SI and checks lengths > 0, min < max, the joint ranges the closed-form IK
+// assumes (theta1 at most a turn wide, theta2 within +-180 deg), that the carriages' minimum
+// gap keeps the pivots at least e2 apart, and that the rail leaves slider 1 some travel.
+lingxtend::Model<double> parse_lingxtend(std::string_view yaml_text, const std::string& origin);
+
+// The built-in lingxtend model, parsed from the embedded models/lingxtend.yaml.
+lingxtend::Model<double> builtin_lingxtend();
+
+// Reads and parses a lingxtend model file from disk.
+lingxtend::Model<double> load_lingxtend_file(const std::string& path);
 
 }  // namespace tendril::host
