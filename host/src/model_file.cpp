@@ -53,6 +53,17 @@ double positive(const YAML::Node& parent, const std::string& origin, const std::
 
 }  // namespace
 
+std::string read_model_file(const std::string& path) {
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) throw ModelError(path + ": cannot open: no such file");
+  if (!std::filesystem::is_regular_file(path, ec)) throw ModelError(path + ": not a regular file");
+  std::ifstream in(path);
+  if (!in) throw ModelError(path + ": cannot open");
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
 std::vector<std::string> builtin_arm_names() {
   std::vector<std::string> names;
   for (unsigned i = 0; i < detail::k_embedded_model_count; ++i)
@@ -144,14 +155,7 @@ worm3dof::Model<double> builtin_worm3dof() {
 }
 
 worm3dof::Model<double> load_worm3dof_file(const std::string& path) {
-  std::error_code ec;
-  if (!std::filesystem::exists(path, ec)) throw ModelError(path + ": cannot open: no such file");
-  if (!std::filesystem::is_regular_file(path, ec)) throw ModelError(path + ": not a regular file");
-  std::ifstream in(path);
-  if (!in) throw ModelError(path + ": cannot open");
-  std::ostringstream text;
-  text << in.rdbuf();
-  return parse_worm3dof(text.str(), path);
+  return parse_worm3dof(read_model_file(path), path);
 }
 
 }  // namespace tendril::host
@@ -261,14 +265,7 @@ lingxtend::Model<double> builtin_lingxtend() {
 }
 
 lingxtend::Model<double> load_lingxtend_file(const std::string& path) {
-  std::error_code ec;
-  if (!std::filesystem::exists(path, ec)) throw ModelError(path + ": cannot open: no such file");
-  if (!std::filesystem::is_regular_file(path, ec)) throw ModelError(path + ": not a regular file");
-  std::ifstream in(path);
-  if (!in) throw ModelError(path + ": cannot open");
-  std::ostringstream text;
-  text << in.rdbuf();
-  return parse_lingxtend(text.str(), path);
+  return parse_lingxtend(read_model_file(path), path);
 }
 
 }  // namespace tendril::host

@@ -57,14 +57,30 @@ inline T planar_radius(const Model<T>& m, const Joints<T>& q) {
   return m.l2_m * math::cos(q[1]) + m.l3_m * math::cos(t23) + m.l4_m * math::cos(t234);
 }
 
+namespace detail {
+
+// Sines and cosines of theta1 and of the link elevations theta2, theta2+theta3 and
+// theta2+theta3+theta4, which the pose and the Jacobian share.
+template <typename T>
+struct Trig {
+  T c1, s1, c2, s2, c23, s23, c234, s234;
+};
+
+template <typename T>
+inline Trig<T> trig(const Joints<T>& q) {
+  const T t23 = q[1] + q[2], t234 = t23 + q[3];
+  return Trig<T>{math::cos(q[0]), math::sin(q[0]), math::cos(q[1]), math::sin(q[1]),
+                 math::cos(t23),  math::sin(t23),  math::cos(t234), math::sin(t234)};
+}
+
+}  // namespace detail
+
 // Full pose of the end frame (eq. 5, with the sign of element (2,2) corrected).
 template <typename T>
 inline Mat4<T> pose(const Model<T>& m, const Joints<T>& q) {
-  const T c1 = math::cos(q[0]), s1 = math::sin(q[0]);
-  const T t2 = q[1], t23 = q[1] + q[2], t234 = t23 + q[3];
-  const T c2 = math::cos(t2), s2 = math::sin(t2);
-  const T c23 = math::cos(t23), s23 = math::sin(t23);
-  const T c234 = math::cos(t234), s234 = math::sin(t234);
+  const detail::Trig<T> g = detail::trig(q);
+  const T c1 = g.c1, s1 = g.s1, c2 = g.c2, s2 = g.s2;
+  const T c23 = g.c23, s23 = g.s23, c234 = g.c234, s234 = g.s234;
   const T r = m.l3_m * c23 + m.l2_m * c2 + m.l4_m * c234;
   const T z = m.l1_m + m.l3_m * s23 + m.l2_m * s2 + m.l4_m * s234;
   Mat4<T> h{};
@@ -264,11 +280,9 @@ inline usize inverse_all(const Model<T>& m, const Vec3<T>& p_m, IkResult<T> (&ou
 // The 4x4 Jacobian of (x, y, z, theta_end) with respect to (theta1..theta4) (eq. 12).
 template <typename T>
 inline Mat4<T> jacobian(const Model<T>& m, const Joints<T>& q) {
-  const T c1 = math::cos(q[0]), s1 = math::sin(q[0]);
-  const T t2 = q[1], t23 = q[1] + q[2], t234 = t23 + q[3];
-  const T c2 = math::cos(t2), s2 = math::sin(t2);
-  const T c23 = math::cos(t23), s23 = math::sin(t23);
-  const T c234 = math::cos(t234), s234 = math::sin(t234);
+  const detail::Trig<T> g = detail::trig(q);
+  const T c1 = g.c1, s1 = g.s1, c2 = g.c2, s2 = g.s2;
+  const T c23 = g.c23, s23 = g.s23, c234 = g.c234, s234 = g.s234;
   const T r = m.l3_m * c23 + m.l2_m * c2 + m.l4_m * c234;  // d(radius)/.. pieces
   const T h2 = m.l3_m * s23 + m.l2_m * s2 + m.l4_m * s234;
   const T h3 = m.l3_m * s23 + m.l4_m * s234;

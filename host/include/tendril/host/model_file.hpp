@@ -18,6 +18,9 @@ class ModelError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// The text of a model file; ModelError when it is missing, not a regular file or unreadable.
+std::string read_model_file(const std::string& path);
+
 // Names of the arms built into this program (their YAML is compiled in).
 std::vector<std::string> builtin_arm_names();
 
