@@ -14,6 +14,7 @@ run fk 0 90 -90
 run ik 475 100 550
 run ik 475 100 550 --all
 run jacobian 0 90 -90 --velocity 0 0 470 --force 0 0 9.80665
+run analyze circle --samples 200 --out "$build/analysis"
 step "tendril ik 200 400 600   # outside the base's +-45 deg: refused, naming the joint"
 "$tendril" ik 200 400 600 || true
 step "examples"

@@ -18,6 +18,19 @@ add_custom_command(
 
 add_library(tendril_host
   src/model_file.cpp
+  src/analysis/gnuplot.cpp
+  src/analysis/gnuplot_script.cpp
+  src/analysis/occupancy.cpp
+  src/analysis/output_files.cpp
+  src/analysis/progress.cpp
+  src/analysis/study_figures.cpp
+  src/analysis/study_report.cpp
+  src/analysis/tables.cpp
+  src/analysis/tracking.cpp
+  src/analysis/workspace.cpp
+  src/analysis/workspace_figures.cpp
+  src/analysis/workspace_report.cpp
+  src/analysis/worm3dof_arm.cpp
   ${embedded_cpp})
 target_include_directories(tendril_host PUBLIC include PRIVATE src)
 target_link_libraries(tendril_host PUBLIC tendril::core PRIVATE yaml-cpp)

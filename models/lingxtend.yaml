@@ -47,3 +47,11 @@ joints:                  # the paper's joints 3..6; ranges are ours (the paper g
   - name: theta4
     min_deg: -180        # roll about the tool axis
     max_deg: 180
+
+motion:                  # planner limits (core/include/tendril/arms/lingxtend_trajectory.hpp)
+  slider_speed_mm_s: 1500      # Table III, "Speed 1.5 m/s": each slider's top speed on the rail
+  slider_accel_mm_s2: 3000     # ours: 1.5 m/s reached in 0.5 s
+  slider_jerk_mm_s3: 30000     # ours
+  joint_speed_deg_s: 180       # ours, each of theta1..theta4 (the paper gives no joint speed)
+  joint_accel_deg_s2: 720      # ours: 180 deg/s reached in 0.25 s
+  joint_jerk_deg_s3: 7200      # ours

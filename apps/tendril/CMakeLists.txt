@@ -5,15 +5,26 @@ find_package(nlohmann_json REQUIRED)
 
 add_library(tendril_cli STATIC
   arm_select.cpp
+  cmd_analyze.cpp
   cmd_fk.cpp
   cmd_ik.cpp
   cmd_info.cpp
   cmd_jacobian.cpp
+  cmd_plan.cpp
   cmd_profile.cpp
   error.cpp
   joint_input.cpp
+  lingxtend_fk.cpp
+  lingxtend_ik.cpp
+  lingxtend_info.cpp
+  lingxtend_input.cpp
+  lingxtend_jacobian.cpp
   numbers.cpp
   output.cpp
+  plan_duck.cpp
+  plan_hold_pose.cpp
+  plan_output.cpp
+  plan_rotate_about.cpp
   posture.cpp)
 target_include_directories(tendril_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(tendril_cli PUBLIC tendril::host tendril::core CLI11::CLI11

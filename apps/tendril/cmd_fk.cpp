@@ -3,6 +3,7 @@
 
 #include "command.hpp"
 #include "joint_input.hpp"
+#include "lingxtend_commands.hpp"
 #include "posture.hpp"
 #include "tendril/arms/worm3dof.hpp"
 #include "units.hpp"
@@ -38,6 +39,7 @@ void pose_text(Text& t, const Mat4<double>& h) {
 }
 
 Output run_fk(const FkState& st, const Arm& arm) {
+  if (arm.kind == ArmKind::Lingxtend) return run_lingxtend_fk(st.joints, arm);
   const worm3dof::Model<double>& m = arm.model;
   Output out;
   const worm3dof::Joints<double> q = read_joints(m, st.joints, "fk", out.warnings);
@@ -76,7 +78,9 @@ Output run_fk(const FkState& st, const Arm& arm) {
 Command add_fk_command(CLI::App& app) {
   auto st = std::make_shared<FkState>();
   CLI::App* cmd = app.add_subcommand(
-      "fk", "Forward kinematics: endpoint, pose and drive train for joint angles in degrees");
+      "fk",
+      "Forward kinematics: endpoint, pose and drive train for joint angles in degrees (lingxtend: "
+      "tool tip, orientation and linkage for S1 S2 in mm and T1..T4 in degrees)");
   add_joint_input(*cmd, st->joints);
   add_common_options(*cmd, st->common);
   return Command{cmd, std::shared_ptr<CommonOptions>(st, &st->common),

@@ -7,6 +7,7 @@
 #include "command.hpp"
 #include "error.hpp"
 #include "joint_input.hpp"
+#include "lingxtend_commands.hpp"
 #include "numbers.hpp"
 #include "posture.hpp"
 #include "tendril/arms/worm3dof.hpp"
@@ -26,7 +27,17 @@ struct IkState {
   std::string elbow = "down";
   bool no_back = false;
   bool all = false;
+  LingxtendIkOptions lx;
+  std::vector<CLI::Option*> worm_only;  // --elbow, --no-back, --all
+  std::vector<CLI::Option*> lx_only;    // --pitch ... --reference
 };
+
+// Options of one arm given for the other: one clear error.
+void reject_options(const std::vector<CLI::Option*>& opts, const std::string& arm) {
+  for (const CLI::Option* o : opts)
+    if (o->count() > 0)
+      throw CliError::input("ik " + o->get_name() + " applies to --arm " + arm + " only");
+}
 
 const char* reach_name(Reach r) {
   return r == Reach::Front ? "front" : "back";
@@ -115,6 +126,11 @@ void solution_text(Text& t, const worm3dof::Model<double>& m, const IkResult<dou
 }
 
 Output run_ik(const IkState& st, const Arm& arm) {
+  if (arm.kind == ArmKind::Lingxtend) {
+    reject_options(st.worm_only, "worm3dof");
+    return run_lingxtend_ik(st.target, st.lx, arm);
+  }
+  reject_options(st.lx_only, "lingxtend");
   const worm3dof::Model<double>& m = arm.model;
   if (st.target.size() != 3)
     throw CliError::input("ik takes a target X Y Z in mm, got " + std::to_string(st.target.size()) +
@@ -180,7 +196,9 @@ Output run_ik(const IkState& st, const Arm& arm) {
 Command add_ik_command(CLI::App& app) {
   auto st = std::make_shared<IkState>();
   CLI::App* cmd = app.add_subcommand(
-      "ik", "Inverse kinematics: joint angles that put the endpoint at X Y Z in millimetres");
+      "ik",
+      "Inverse kinematics: joint angles that put the endpoint at X Y Z in millimetres (lingxtend: "
+      "the solution family of the tool tip at a pitch and roll, and the member a policy chooses)");
   cmd->add_option("target", st->target, "X Y Z: endpoint target in mm, base frame")
       ->type_name("MM");
   CLI::Option* elbow =
@@ -190,9 +208,35 @@ Command add_ik_command(CLI::App& app) {
   CLI::Option* no_back = cmd->add_flag(
       "--no-back", st->no_back,
       "Do not try the back reach (leaning over the base) when the front one is out of limits");
-  cmd->add_flag("--all", st->all, "List every solution within the joint ranges")
-      ->excludes(elbow)
-      ->excludes(no_back);
+  CLI::Option* all = cmd->add_flag("--all", st->all, "List every solution within the joint ranges")
+                         ->excludes(elbow)
+                         ->excludes(no_back);
+  st->worm_only = {elbow, no_back, all};
+  LingxtendIkOptions& lx = st->lx;
+  st->lx_only = {
+      cmd->add_option("--pitch", lx.pitch, "lingxtend: pitch of the tool axis (theta3) in deg")
+          ->type_name("DEG")
+          ->capture_default_str(),
+      cmd->add_option("--roll", lx.roll, "lingxtend: roll about the tool axis (theta4) in deg")
+          ->type_name("DEG")
+          ->capture_default_str(),
+      cmd->add_option("--heading", lx.heading,
+                      "lingxtend: also fix the heading theta1 + theta2 (a full pose: at most two "
+                      "configurations)")
+          ->type_name("DEG"),
+      cmd->add_option("--policy", lx.policy,
+                      "lingxtend: which member to choose: nearest (to --from), least-slider-travel "
+                      "(from --from), most-clearance, preferred (--prefer-s1); default nearest "
+                      "with --from, preferred with --prefer-s1, else most-clearance")
+          ->type_name("POLICY"),
+      cmd->add_option("--from", lx.from,
+                      "lingxtend: the current configuration S1,S2,T1,T2,T3,T4 (mm, deg)")
+          ->type_name("CONFIG"),
+      cmd->add_option("--prefer-s1", lx.prefer_s1, "lingxtend: preferred slider 1 position in mm")
+          ->type_name("MM"),
+      cmd->add_flag("--reference", lx.reference,
+                    "lingxtend: also run the paper's sweep of slider 1 (0 to 800 mm, 1 mm) and "
+                    "check its solutions against the family")};
   add_common_options(*cmd, st->common);
   return Command{cmd, std::shared_ptr<CommonOptions>(st, &st->common),
                  [st](const Arm& arm) { return run_ik(*st, arm); }};

@@ -3,6 +3,7 @@
 #include <memory>
 
 #include "command.hpp"
+#include "lingxtend_commands.hpp"
 #include "tendril/arms/worm3dof.hpp"
 #include "tendril/arms/worm3dof_drive.hpp"
 #include "units.hpp"
@@ -18,6 +19,7 @@ struct InfoState {
 };
 
 Output run_info(const Arm& arm) {
+  if (arm.kind == ArmKind::Lingxtend) return run_lingxtend_info(arm);
   const worm3dof::Model<double>& m = arm.model;
   const worm3dof::DriveParams<double>& d = m.drive;
   const std::vector<double> links_mm = {m.l1_m * k_mm_per_m, m.l2_m * k_mm_per_m,

@@ -7,6 +7,7 @@
 #include "command.hpp"
 #include "error.hpp"
 #include "joint_input.hpp"
+#include "lingxtend_commands.hpp"
 #include "numbers.hpp"
 #include "tendril/arms/worm3dof.hpp"
 #include "tendril/arms/worm3dof_drive.hpp"
@@ -26,6 +27,9 @@ struct JacobianState {
   std::vector<std::string> velocity;  // VX VY VZ, mm/s
   std::string end_rate = "0";         // deg/s
   std::vector<std::string> force;     // FX FY FZ, N
+  std::vector<std::string> angular;   // WX WY WZ, deg/s (lingxtend)
+  CLI::Option* end_rate_option = nullptr;
+  CLI::Option* angular_option = nullptr;
 };
 
 // Rows x, y, z scale from m/rad to mm/rad; the theta_end row is rad/rad.
@@ -173,6 +177,15 @@ void add_force(Output& out, Text& t, const worm3dof::Model<double>& m,
 }
 
 Output run_jacobian(const JacobianState& st, const Arm& arm) {
+  if (arm.kind == ArmKind::Lingxtend) {
+    if (st.end_rate_option->count() > 0)
+      throw CliError::input(
+          "jacobian --end-rate applies to --arm worm3dof only; the lingxtend "
+          "arm takes a tool angular velocity with --angular WX WY WZ");
+    return run_lingxtend_jacobian(st.joints, {st.velocity, st.angular, st.force}, arm);
+  }
+  if (st.angular_option->count() > 0)
+    throw CliError::input("jacobian --angular applies to --arm lingxtend only");
   const worm3dof::Model<double>& m = arm.model;
   Output out;
   const worm3dof::Joints<double> q = read_joints(m, st.joints, "jacobian", out.warnings);
@@ -252,12 +265,19 @@ Command add_jacobian_command(CLI::App& app) {
                       "Endpoint velocity in mm/s: prints joint and drive-axis rates")
           ->expected(3)
           ->type_name("MM_S");
-  cmd->add_option("--end-rate", st->end_rate,
-                  "End-link rate d(theta_end)/dt in deg/s for --velocity (this arm holds "
-                  "theta_end fixed, so anything but 0 is hypothetical)")
-      ->type_name("DEG_S")
-      ->capture_default_str()
-      ->needs(velocity);
+  st->end_rate_option =
+      cmd->add_option("--end-rate", st->end_rate,
+                      "End-link rate d(theta_end)/dt in deg/s for --velocity (this arm holds "
+                      "theta_end fixed, so anything but 0 is hypothetical)")
+          ->type_name("DEG_S")
+          ->capture_default_str()
+          ->needs(velocity);
+  st->angular_option =
+      cmd->add_option("--angular", st->angular,
+                      "lingxtend: tool angular velocity in deg/s for --velocity (default 0 0 0)")
+          ->expected(3)
+          ->type_name("DEG_S")
+          ->needs(velocity);
   cmd->add_option("--force", st->force,
                   "Force in N the arm exerts at the endpoint (to hold a mass M: 0 0 M*g): "
                   "prints joint and drive-axis torques")

@@ -54,5 +54,7 @@ Command add_fk_command(CLI::App& app);
 Command add_ik_command(CLI::App& app);
 Command add_jacobian_command(CLI::App& app);
 Command add_profile_command(CLI::App& app);
+Command add_analyze_command(CLI::App& app);
+Command add_plan_command(CLI::App& app);
 
 }  // namespace tendril::cli

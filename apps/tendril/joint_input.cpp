@@ -65,8 +65,9 @@ void add_joint_input(CLI::App& cmd, JointInput& in) {
   cmd.add_option(
          "angles", in.angles,
          "T1 T2 T3 [T4]: theta1 theta2 theta3 in degrees, optionally theta4 (it must then equal "
-         "theta_end - theta2 - theta3)")
-      ->type_name("DEG");
+         "theta_end - theta2 - theta3); for --arm lingxtend S1 S2 T1 T2 T3 T4: the sliders in mm "
+         "and the four joints in degrees")
+      ->type_name("VALUE");
   cmd.add_flag("--no-limits", in.no_limits,
                "Compute for joint angles outside their ranges too (with a warning)");
 }

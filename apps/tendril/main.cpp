@@ -86,7 +86,8 @@ int run(int argc, char** argv) {
       "error, 4 internal error. Details in docs/cli.md.");
   const std::vector<Command> commands = {add_info_command(app), add_fk_command(app),
                                          add_ik_command(app), add_jacobian_command(app),
-                                         add_profile_command(app)};
+                                         add_profile_command(app), add_analyze_command(app),
+                                         add_plan_command(app)};
 
   const std::vector<std::string> args = guard_negative_numbers(argc, argv);
   std::vector<const char*> ptrs;

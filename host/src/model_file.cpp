@@ -244,6 +244,14 @@ lingxtend::Model<double> parse_lingxtend(std::string_view yaml_text, const std::
   if (!(m.d3_m + m.d4_m * least_cos(m.joint_rad[2].min, m.joint_rad[2].max) > 0))
     fail(origin, "joints[2]", "theta3's range would fold the tool back past joint 2 (d3 + d4 cos)");
 
+  const YAML::Node mo = child(root, origin, "", "motion");
+  m.motion.slider_speed_m_s = positive(mo, origin, "motion", "slider_speed_mm_s") * 1e-3;
+  m.motion.slider_accel_m_s2 = positive(mo, origin, "motion", "slider_accel_mm_s2") * 1e-3;
+  m.motion.slider_jerk_m_s3 = positive(mo, origin, "motion", "slider_jerk_mm_s3") * 1e-3;
+  m.motion.joint_speed_rad_s = positive(mo, origin, "motion", "joint_speed_deg_s") * k_deg;
+  m.motion.joint_accel_rad_s2 = positive(mo, origin, "motion", "joint_accel_deg_s2") * k_deg;
+  m.motion.joint_jerk_rad_s3 = positive(mo, origin, "motion", "joint_jerk_deg_s3") * k_deg;
+
   // The linkage must work between its limits.
   const double span_lo = lingxtend::min_span(m), span_hi = lingxtend::max_span(m);
   if (span_lo < m.gear_distance_m)

@@ -14,3 +14,22 @@ add_dependencies(tendril_cli_test tendril)
 tendril_add_test(tendril_cli_units_test
   SOURCES cli_units_test.cpp
   LIBS tendril_cli)
+
+# `tendril analyze` end to end: files, report, figures (when gnuplot is installed) and errors.
+tendril_add_test(tendril_cli_analyze_test
+  SOURCES cli_runner.cpp cli_analyze_test.cpp
+  LIBS nlohmann_json::nlohmann_json)
+target_compile_definitions(tendril_cli_analyze_test PRIVATE
+  TENDRIL_CLI="$<TARGET_FILE:tendril>"
+  TENDRIL_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
+add_dependencies(tendril_cli_analyze_test tendril)
+
+# The LingXtend arm through the program: info, fk, ik and jacobian with --arm lingxtend, and the
+# signature motions of `tendril plan`.
+tendril_add_test(tendril_cli_lingxtend_test
+  SOURCES cli_runner.cpp cli_lingxtend_test.cpp cli_plan_test.cpp
+  LIBS nlohmann_json::nlohmann_json)
+target_compile_definitions(tendril_cli_lingxtend_test PRIVATE
+  TENDRIL_CLI="$<TARGET_FILE:tendril>"
+  TENDRIL_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
+add_dependencies(tendril_cli_lingxtend_test tendril)

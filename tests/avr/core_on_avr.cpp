@@ -4,9 +4,13 @@
 // The results are written to volatile storage so that nothing is optimised away; the size of
 // the linked image is reported by the test.
 #include "tendril/arms/lingxtend.hpp"
+#include "tendril/arms/lingxtend_duck.hpp"
+#include "tendril/arms/lingxtend_hold_pose.hpp"
 #include "tendril/arms/lingxtend_ik.hpp"
 #include "tendril/arms/lingxtend_ik_choose.hpp"
 #include "tendril/arms/lingxtend_ik_sweep.hpp"
+#include "tendril/arms/lingxtend_rotate_about.hpp"
+#include "tendril/arms/lingxtend_trajectory.hpp"
 #include "tendril/arms/worm3dof.hpp"
 #include "tendril/arms/worm3dof_drive.hpp"
 #include "tendril/arms/worm3dof_trajectory.hpp"
@@ -111,5 +115,27 @@ int main() {
            lc2.cost + static_cast<float>(lsr.found) + lx::clearance(lm, lq) +
            static_cast<float>(status_code(lps) + status_code(ljs) + status_code(lrs)) +
            (lx::constraint_name(lf.limit.constraint)[0] == 'n' ? 1.0f : 0.0f);
+
+  // LingXtend's signature motions: rotating about the tool tip, ducking under a bar, holding the
+  // pose while the base moves; each planned and checked (at a coarse step: this only builds).
+  const lx::InputLimits<float> ll = lx::input_limits(lm);
+  const motion::AxisLimits<float> hl{1.5f, 6.0f, 60.0f};
+  const lx::RotatePlan<float> lrp =
+      lx::plan_rotate_about(lm, lx::RotateRequest<float>{lq, 0.2f * lv, 0.1f, hl, hl}, ll, 0.05f);
+  const lx::Sample<float> lrsm = lx::RotateSampler<float>{lm, lrp.trajectory}.sample(0.1f);
+  const lx::Inputs<float> lgoal{{0.7f * lv, 0.95f, 0.0f, 0.0f, 0.0f, 0.0f}};
+  const lx::DuckPlan<float> ldp =
+      lx::plan_duck(lm, lx::DuckRequest<float>{lq, lgoal, {0.3f, 0.55f, 0.65f}, 0.02f}, ll, 0.05f);
+  const lx::Sample<float> lds = ldp.trajectory.sample(0.5f);
+  const lx::HoldPlan<float> lhp = lx::plan_hold_pose(
+      lm,
+      lx::HoldRequest<float>{lq,
+                             {lx::BaseProfile::Move, 0.0f, 0.0f, 0.1f * lv, {0.5f, 1.0f, 10.0f}}},
+      ll, 0.05f);
+  g_sink = g_sink + lrp.trajectory.duration() + lrsm.qd[0] + lrp.speed_scale + ldp.check.time_s +
+           lds.q[1] + lhp.held_s + lhp.peak_slider_speed_m_s +
+           static_cast<float>(status_code(lrp.status) + status_code(ldp.status) +
+                              status_code(lhp.status)) +
+           (lx::quantity_name(ldp.check.quantity)[0] == 'n' ? 1.0f : 0.0f);
   return 0;
 }

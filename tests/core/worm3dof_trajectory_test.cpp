@@ -45,7 +45,7 @@ TEST(Worm3dofTrajectory, XyAndYzCirclesAtThePapersSpeedPass) {
 // In the XZ plane the shoulder must turn at up to 1.886 rad/s, over the 1.7593 rad/s the motor
 // gives through its belt: rejected before motion, naming time, axis, value and limit. Going
 // slower does not save this circle: at its point farthest from the shoulder the elbow would
-// need theta3 = -33.8 degrees, outside its range of -145..-35 degrees.
+// need theta3 = -33.7 degrees, outside its range of -145..-35 degrees.
 TEST(Worm3dofTrajectory, XzCircleOfThePaperIsOutsideTheElbowRange) {
   const auto m = default_model<double>();
   const auto lim = axis_motion_limits(m);

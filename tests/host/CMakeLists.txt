@@ -6,3 +6,9 @@ tendril_add_test(lingxtend_model_file_test SOURCES lingxtend_model_file_test.cpp
                  LIBS tendril::host yaml-cpp)
 target_compile_definitions(lingxtend_model_file_test PRIVATE
   TENDRIL_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
+
+# The analysis tools (host/analysis): volume estimators, the worm arm's workspace, the circle
+# and square studies.
+tendril_add_test(analysis_test
+  SOURCES analysis_volume_test.cpp analysis_workspace_test.cpp analysis_tracking_test.cpp
+  LIBS tendril::host)

@@ -39,6 +39,12 @@ void expect_equal(const lingxtend::Model<double>& a, const lingxtend::Model<doub
     EXPECT_NEAR(a.joint_rad[i].min, b.joint_rad[i].min, tol) << "theta" << i + 1;
     EXPECT_NEAR(a.joint_rad[i].max, b.joint_rad[i].max, tol) << "theta" << i + 1;
   }
+  EXPECT_NEAR(a.motion.slider_speed_m_s, b.motion.slider_speed_m_s, tol);
+  EXPECT_NEAR(a.motion.slider_accel_m_s2, b.motion.slider_accel_m_s2, tol);
+  EXPECT_NEAR(a.motion.slider_jerk_m_s3, b.motion.slider_jerk_m_s3, tol);
+  EXPECT_NEAR(a.motion.joint_speed_rad_s, b.motion.joint_speed_rad_s, tol);
+  EXPECT_NEAR(a.motion.joint_accel_rad_s2, b.motion.joint_accel_rad_s2, tol);
+  EXPECT_NEAR(a.motion.joint_jerk_rad_s3, b.motion.joint_jerk_rad_s3, tol);
 }
 
 TEST(LingxtendModelFile, CoreConstantsEqualTheYamlFile) {
@@ -52,6 +58,13 @@ TEST(LingxtendModelFile, BuiltInModelIsTheFileInTheSourceTree) {
   expect_equal(builtin_lingxtend(), lingxtend::default_model<double>());
   const auto names = builtin_arm_names();
   EXPECT_NE(std::find(names.begin(), names.end(), "lingxtend"), names.end());
+}
+
+// The paper's one speed figure (Table III, 1.5 m/s) is the sliders' limit, in the file and in
+// the core.
+TEST(LingxtendModelFile, SliderSpeedIsThePapersSpeed) {
+  EXPECT_NEAR(load_lingxtend_file(k_file).motion.slider_speed_m_s, 1.5, 1e-12);
+  EXPECT_EQ(lingxtend::default_model<double>().motion.slider_speed_m_s, 1.5);
 }
 
 TEST(LingxtendModelFile, FloatConstantsEqualTheDoubleOnes) {
@@ -86,7 +99,14 @@ TEST(LingxtendModelFile, EveryKeyInTheFileIsKnown) {
                                        "joints",
                                        "joints[].name",
                                        "joints[].min_deg",
-                                       "joints[].max_deg"};
+                                       "joints[].max_deg",
+                                       "motion",
+                                       "motion.slider_speed_mm_s",
+                                       "motion.slider_accel_mm_s2",
+                                       "motion.slider_jerk_mm_s3",
+                                       "motion.joint_speed_deg_s",
+                                       "motion.joint_accel_deg_s2",
+                                       "motion.joint_jerk_deg_s3"};
   std::set<std::string> seen;
   std::function<void(const YAML::Node&, const std::string&)> walk = [&](const YAML::Node& n,
                                                                         const std::string& path) {
@@ -146,6 +166,9 @@ TEST(LingxtendModelFile, BadFilesNameTheKey) {
   expect_error(edited("name: lingxtend", "name: worm3dof"), "name");
   expect_error(edited("gear_distance_mm: 60", "gear_distance_mm: 300"), "rail.min_gap_mm");
   expect_error(edited("length_mm: 1212", "length_mm: 400"), "rail.length_mm");
+  expect_error(edited("slider_speed_mm_s: 1500", "slider_speed_mm_s: 0"),
+               "motion.slider_speed_mm_s");
+  expect_error(edited("joint_jerk_deg_s3: 7200", "joint_jerk: 7200"), "motion.joint_jerk_deg_s3");
   expect_error("rail: [unclosed", "not valid YAML");
 }
 

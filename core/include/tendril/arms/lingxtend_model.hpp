@@ -19,6 +19,19 @@ struct Range {
   T max;
 };
 
+// What the motion planners may ask of the inputs (lingxtend_trajectory.hpp). The paper gives
+// one speed, 1.5 m/s (Table III), which we read as the sliders' top speed; the rest are our
+// conservative choices, to be tuned on a real arm.
+template <typename T>
+struct MotionParams {
+  T slider_speed_m_s;  // each slider, along the rail
+  T slider_accel_m_s2;
+  T slider_jerk_m_s3;
+  T joint_speed_rad_s;  // each serial joint theta1..theta4
+  T joint_accel_rad_s2;
+  T joint_jerk_rad_s3;
+};
+
 // Frame {A}: origin at the start of the rail, x along the rail, z up, y = z cross x. The paper's
 // names of the offsets are given beside each field.
 template <typename T>
@@ -41,6 +54,7 @@ struct Model {
   T d3_m;                 // joint 2 to the pitch axis (theta3)
   T d4_m;                 // pitch axis to the tool tip P, along the roll axis (theta4)
   Range<T> joint_rad[4];  // theta1..theta4 (the paper's joints 3..6)
+  MotionParams<T> motion;
 };
 
 // The arm of the paper, as in models/lingxtend.yaml.
@@ -63,6 +77,8 @@ constexpr Model<T> default_model() {
        {math::deg_to_rad<T>(-150), math::deg_to_rad<T>(150)},
        {math::deg_to_rad<T>(-90), math::deg_to_rad<T>(90)},
        {math::deg_to_rad<T>(-180), math::deg_to_rad<T>(180)}},
+      {static_cast<T>(1.5), static_cast<T>(3.0), static_cast<T>(30.0), math::deg_to_rad<T>(180),
+       math::deg_to_rad<T>(720), math::deg_to_rad<T>(7200)},
   };
 }
 
