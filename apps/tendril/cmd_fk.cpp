@@ -17,27 +17,6 @@ struct FkState {
   JointInput joints;
 };
 
-Json pose_json(const Mat4<double>& h) {
-  Json rows = Json::array();
-  for (usize r = 0; r < 4; ++r) {
-    Json row = Json::array();
-    for (usize c = 0; c < 4; ++c)
-      row.push_back(json_number(c == 3 && r < 3 ? h.m[r][c] * k_mm_per_m : h.m[r][c]));
-    rows.push_back(row);
-  }
-  return rows;
-}
-
-void pose_text(Text& t, const Mat4<double>& h) {
-  t.heading("pose (end frame in base frame; rotation, translation in mm)");
-  for (usize r = 0; r < 4; ++r) {
-    std::vector<std::string> cells;
-    for (usize c = 0; c < 3; ++c) cells.push_back(fixed(h.m[r][c], 6));
-    cells.push_back(fixed(r < 3 ? h.m[r][3] * k_mm_per_m : h.m[r][3], 3));
-    t.cells("", cells);
-  }
-}
-
 Output run_fk(const FkState& st, const Arm& arm) {
   if (arm.kind == ArmKind::Lingxtend) return run_lingxtend_fk(st.joints, arm);
   const worm3dof::Model<double>& m = arm.model;
@@ -68,6 +47,7 @@ Output run_fk(const FkState& st, const Arm& arm) {
   t.numbers("end-link angle theta_end", {e.theta_end_rad * k_deg_per_rad}, 3, "deg");
   t.numbers("planar radius R", {radius * k_mm_per_m}, 3, "mm");
   add_drive_text(t, drive);
+  t.heading("pose (end frame in base frame; rotation, translation in mm)");
   pose_text(t, h);
   out.text = t.str();
   return out;

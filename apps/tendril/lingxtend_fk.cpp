@@ -40,26 +40,6 @@ lingxtend::Inputs<double> read_lingxtend_inputs(const lingxtend::Model<double>& 
   return q;
 }
 
-Json pose_rows_json(const Mat4<double>& h) {
-  Json rows = Json::array();
-  for (usize r = 0; r < 4; ++r) {
-    Json row = Json::array();
-    for (usize c = 0; c < 4; ++c)
-      row.push_back(json_number(c == 3 && r < 3 ? h.m[r][c] * k_mm_per_m : h.m[r][c]));
-    rows.push_back(row);
-  }
-  return rows;
-}
-
-void pose_rows_text(Text& t, const Mat4<double>& h) {
-  for (usize r = 0; r < 4; ++r) {
-    std::vector<std::string> cells;
-    for (usize c = 0; c < 3; ++c) cells.push_back(fixed(h.m[r][c], 6));
-    cells.push_back(fixed(r < 3 ? h.m[r][3] * k_mm_per_m : h.m[r][3], 3));
-    t.cells("", cells);
-  }
-}
-
 Output run_lingxtend_fk(const JointInput& in, const Arm& arm) {
   const lingxtend::Model<double>& m = arm.lingxtend;
   Output out;
@@ -84,7 +64,7 @@ Output run_lingxtend_fk(const JointInput& in, const Arm& arm) {
   lj["rise_mm"] = json_number(l.rise_m * k_mm_per_m);
   lj["elevation_deg"] = json_number(l.elevation_rad * k_deg_per_rad);
   j["linkage"] = lj;
-  j["pose_mm"] = pose_rows_json(h);
+  j["pose_mm"] = pose_json(h);
   j["warnings"] = out.warnings;
 
   const std::vector<double> v = lx_user_values(q);
@@ -103,7 +83,7 @@ Output run_lingxtend_fk(const JointInput& in, const Arm& arm) {
   t.numbers("links: run rise", {l.spread_m * k_mm_per_m, l.rise_m * k_mm_per_m}, 3, "mm");
   t.numbers("links above the rail", {l.elevation_rad * k_deg_per_rad}, 3, "deg");
   t.heading("pose (tool frame in frame A; rotation, translation in mm)");
-  pose_rows_text(t, h);
+  pose_text(t, h);
   out.text = t.str();
   return out;
 }

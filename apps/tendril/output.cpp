@@ -1,5 +1,7 @@
 #include "output.hpp"
 
+#include "units.hpp"
+
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -161,6 +163,26 @@ void report_error(const CliError& e, bool json) {
 
 void report_warning(std::string_view message) {
   std::cerr << "tendril: warning: " << message << '\n' << std::flush;
+}
+
+Json pose_json(const Mat4<double>& h) {
+  Json rows = Json::array();
+  for (usize r = 0; r < 4; ++r) {
+    Json row = Json::array();
+    for (usize c = 0; c < 4; ++c)
+      row.push_back(json_number(c == 3 && r < 3 ? h.m[r][c] * k_mm_per_m : h.m[r][c]));
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+void pose_text(Text& t, const Mat4<double>& h) {
+  for (usize r = 0; r < 4; ++r) {
+    std::vector<std::string> cells;
+    for (usize c = 0; c < 3; ++c) cells.push_back(fixed(h.m[r][c], 6));
+    cells.push_back(fixed(r < 3 ? h.m[r][3] * k_mm_per_m : h.m[r][3], 3));
+    t.cells("", cells);
+  }
 }
 
 }  // namespace tendril::cli

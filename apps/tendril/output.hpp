@@ -67,6 +67,12 @@ class Text {
   std::string out_;
 };
 
+// A homogeneous transform as four JSON rows, the translation in mm.
+Json pose_json(const Mat4<double>& h);
+
+// The same as four aligned text rows (rotation to 6 decimals, translation in mm to 3).
+void pose_text(Text& t, const Mat4<double>& h);
+
 // The JSON text printed on stdout: objects indented by 2 with keys in insertion order, arrays
 // of numbers on one line; bytes that are not UTF-8 (a file name, say) are replaced rather than
 // failing.

@@ -51,6 +51,22 @@ double positive(const YAML::Node& parent, const std::string& origin, const std::
   return v;
 }
 
+// Parses the text and checks that it is a mapping naming the expected arm.
+YAML::Node load_root(std::string_view yaml_text, const std::string& origin, const char* arm) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(std::string(yaml_text));
+  } catch (const YAML::Exception& e) {
+    throw ModelError(origin + ": not valid YAML: " + e.what());
+  }
+  if (!root.IsMap()) throw ModelError(origin + ": expected a mapping at the top level");
+  const YAML::Node name = child(root, origin, "", "name");
+  if (name.as<std::string>("") != arm)
+    fail(origin, "name",
+         std::string("expected '") + arm + "', found '" + name.as<std::string>("") + "'");
+  return root;
+}
+
 }  // namespace
 
 std::string read_model_file(const std::string& path) {
@@ -78,16 +94,7 @@ std::string_view builtin_model_text(std::string_view arm) {
 }
 
 worm3dof::Model<double> parse_worm3dof(std::string_view yaml_text, const std::string& origin) {
-  YAML::Node root;
-  try {
-    root = YAML::Load(std::string(yaml_text));
-  } catch (const YAML::Exception& e) {
-    throw ModelError(origin + ": not valid YAML: " + e.what());
-  }
-  if (!root.IsMap()) throw ModelError(origin + ": expected a mapping at the top level");
-  const YAML::Node name = child(root, origin, "", "name");
-  if (name.as<std::string>("") != "worm3dof")
-    fail(origin, "name", "expected 'worm3dof', found '" + name.as<std::string>("") + "'");
+  const YAML::Node root = load_root(yaml_text, origin, "worm3dof");
 
   worm3dof::Model<double> m{};
   const YAML::Node links = child(root, origin, "", "links");
@@ -184,16 +191,7 @@ double least_cos(double lo, double hi) {
 }  // namespace
 
 lingxtend::Model<double> parse_lingxtend(std::string_view yaml_text, const std::string& origin) {
-  YAML::Node root;
-  try {
-    root = YAML::Load(std::string(yaml_text));
-  } catch (const YAML::Exception& e) {
-    throw ModelError(origin + ": not valid YAML: " + e.what());
-  }
-  if (!root.IsMap()) throw ModelError(origin + ": expected a mapping at the top level");
-  const YAML::Node name = child(root, origin, "", "name");
-  if (name.as<std::string>("") != "lingxtend")
-    fail(origin, "name", "expected 'lingxtend', found '" + name.as<std::string>("") + "'");
+  const YAML::Node root = load_root(yaml_text, origin, "lingxtend");
 
   lingxtend::Model<double> m{};
   const YAML::Node rail = child(root, origin, "", "rail");

@@ -393,7 +393,7 @@ struct SingularityReport {
   bool theta1_across_rail;  // cos theta1 = 0: link d2 across the rail, so theta1 moves the tool
                             // along the rail exactly as the sliders do
   bool tool_vertical;       // cos theta3 = 0: the roll axis is parallel to the yaw axes
-  T determinant;            // det J (m^2, 0 where undefined)
+  T determinant;            // det J (m, 0 where undefined)
   T link_elevation_rad;     // distance from the straight pose
   T spread_m;               // w: distance from the upright pose
   T cos_theta1;
