@@ -7,28 +7,13 @@
 #include <limits>
 #include <random>
 
+#include "lingxtend_testing.hpp"
 #include "support/sweep.hpp"
 #include "tendril/arms/lingxtend.hpp"
 #include "tendril/kin/dh.hpp"
 
 namespace tendril::lingxtend {
 namespace {
-
-double deg(double d) {
-  return d * M_PI / 180.0;
-}
-
-// A uniform sample of configurations inside every limit.
-Inputs<double> random_inputs(const Model<double>& m, std::mt19937_64& rng) {
-  auto u = [&](double lo, double hi) {
-    return std::uniform_real_distribution<double>(lo, hi)(rng);
-  };
-  const double span = u(min_span(m), max_span(m));
-  const double s1 = u(0, slider1_travel(m, span).max);
-  Inputs<double> q{{s1, s1 + span, 0, 0, 0, 0}};
-  for (int i = 0; i < 4; ++i) q[2 + i] = u(m.joint_rad[i].min, m.joint_rad[i].max);
-  return q;
-}
 
 Mat4<double> translation(const Vec3<double>& p) {
   Mat4<double> h = Mat4<double>::identity();

@@ -8,6 +8,7 @@
 #include <limits>
 #include <random>
 
+#include "lingxtend_testing.hpp"
 #include "support/sweep.hpp"
 #include "tendril/arms/lingxtend.hpp"
 #include "tendril/arms/lingxtend_ik.hpp"
@@ -15,25 +16,6 @@
 
 namespace tendril::lingxtend {
 namespace {
-
-double deg(double d) {
-  return d * M_PI / 180.0;
-}
-
-template <typename T>
-Inputs<T> random_inputs(const Model<T>& m, std::mt19937_64& rng) {
-  auto u = [&](double lo, double hi) {
-    return std::uniform_real_distribution<double>(lo, hi)(rng);
-  };
-  const Model<double> md = default_model<double>();
-  const double span = u(min_span(md), max_span(md));
-  const double s1 = u(0, slider1_travel(md, span).max);
-  Inputs<T> q{{static_cast<T>(s1), static_cast<T>(s1 + span), 0, 0, 0, 0}};
-  for (int i = 0; i < 4; ++i)
-    q[2 + i] = static_cast<T>(
-        u(static_cast<double>(m.joint_rad[i].min), static_cast<double>(m.joint_rad[i].max)));
-  return q;
-}
 
 template <typename T>
 Target<T> target_of(const Model<T>& m, const Inputs<T>& q) {

@@ -10,6 +10,7 @@
 #include <limits>
 #include <vector>
 
+#include "lingxtend_testing.hpp"
 #include "tendril/arms/lingxtend.hpp"
 #include "tendril/arms/lingxtend_duck.hpp"
 #include "tendril/arms/lingxtend_hold_pose.hpp"
@@ -19,10 +20,6 @@
 
 namespace tendril::lingxtend {
 namespace {
-
-double deg(double d) {
-  return d * M_PI / 180.0;
-}
 
 template <typename T>
 Inputs<T> inputs(double s1, double s2, double t1, double t2, double t3, double t4) {
