@@ -211,7 +211,7 @@ inline AxisInput<T> clamped(AxisInput<T> in) {
 
 namespace detail {
 
-// Calls visit(vp, cruise_s, time_s) for every profile of the family that reaches the target:
+// Calls visit(vp, cruise_s, time_s, halves) for every profile of the family that reaches the target:
 // cruises at +-V where the changes alone fall short, and every peak velocity at which they
 // cover the distance exactly. `in` must be valid and clamped.
 template <typename T, typename Visit>
@@ -219,19 +219,23 @@ inline void for_each_candidate(const AxisInput<T>& in, Visit visit) {
   const T V = in.limits.v_max;
   const T dp = in.target_p - in.start.p;
   auto gap = [&](T vp) { return halves(in, vp).distance - dp; };
-  auto zero_cruise = [&](T vp) { visit(vp, static_cast<T>(0), halves(in, vp).time); };
+  auto zero_cruise = [&](T vp) {
+    const Halves<T> h = halves(in, vp);
+    visit(vp, static_cast<T>(0), h.time, h);
+  };
 
   // Cruising at the velocity limit, either way.
-  const T g_hi = gap(V), g_lo = gap(-V);
-  if (g_hi <= 0) visit(V, -g_hi / V, halves(in, V).time - g_hi / V);
-  if (g_lo >= 0) visit(-V, g_lo / V, halves(in, -V).time + g_lo / V);
+  const Halves<T> h_hi = halves(in, V), h_lo = halves(in, -V);
+  const T g_hi = h_hi.distance - dp, g_lo = h_lo.distance - dp;
+  if (g_hi <= 0) visit(V, -g_hi / V, h_hi.time - g_hi / V, h_hi);
+  if (g_lo >= 0) visit(-V, g_lo / V, h_lo.time + g_lo / V, h_lo);
 
   // No cruise: the roots of the distance gap over the peak velocity, bracketed between the
   // breakpoints (the ends -V and V are the first and last of them).
   T xs[64] = {};
   const usize n = peak_samples(in, 0, xs);
   T prev_x = xs[0], prev_g = g_lo;
-  if (prev_g == 0) zero_cruise(prev_x);
+  if (prev_g == 0) visit(prev_x, static_cast<T>(0), h_lo.time, h_lo);
   for (usize i = 1; i < n; ++i) {
     const T x = xs[i], g = i + 1 == n ? g_hi : gap(x);
     if (g == 0) {
@@ -251,7 +255,7 @@ template <typename T>
 inline usize candidate_durations(const AxisInput<T>& input, T (&out)[8]) {
   if (validate(input) != AxisFault::None) return 0;
   usize n = 0;
-  for_each_candidate(clamped(input), [&](T, T, T time) {
+  for_each_candidate(clamped(input), [&](T, T, T time, const Halves<T>&) {
     if (n < 8) out[n++] = time;
   });
   return n;
@@ -271,12 +275,14 @@ inline AxisResult<T> time_optimal(const AxisInput<T>& input) {
   const AxisInput<T> in = detail::clamped(input);
   bool found = false;
   T best_time = 0, best_vp = 0, best_cruise = 0;
-  detail::for_each_candidate(in, [&](T vp, T cruise, T time) {
+  detail::Halves<T> best{};
+  detail::for_each_candidate(in, [&](T vp, T cruise, T time, const detail::Halves<T>& h) {
     if (!found || time < best_time) {
       found = true;
       best_time = time;
       best_vp = vp;
       best_cruise = cruise;
+      best = h;
     }
   });
   if (!found) {  // cannot happen for valid input: the gap is continuous and changes sign
@@ -284,7 +290,7 @@ inline AxisResult<T> time_optimal(const AxisInput<T>& input) {
     r.fault = AxisFault::NoProfile;
     return r;
   }
-  detail::build(in, detail::halves(in, best_vp), best_cruise, r.profile);
+  detail::build(in, best, best_cruise, r.profile);
   r.peak_velocity = best_vp;
   r.status = Status::Ok;
   return r;
