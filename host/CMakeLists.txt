@@ -20,6 +20,8 @@ add_library(tendril_host
   src/model_file.cpp
   src/analysis/gnuplot.cpp
   src/analysis/gnuplot_script.cpp
+  src/analysis/lingxtend_arm.cpp
+  src/analysis/lingxtend_workspace_report.cpp
   src/analysis/occupancy.cpp
   src/analysis/output_files.cpp
   src/analysis/progress.cpp

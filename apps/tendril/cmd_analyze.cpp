@@ -15,6 +15,8 @@
 #include "numbers.hpp"
 #include "tendril/host/analysis/figures.hpp"
 #include "tendril/host/analysis/gnuplot.hpp"
+#include "tendril/host/analysis/lingxtend_arm.hpp"
+#include "tendril/host/analysis/lingxtend_paper.hpp"
 #include "tendril/host/analysis/output_files.hpp"
 #include "tendril/host/analysis/paper.hpp"
 #include "tendril/host/analysis/progress.hpp"
@@ -91,7 +93,8 @@ void refuse(const std::string& value, const char* option, const char* applies_to
 // host/analysis/arm.hpp.
 std::unique_ptr<an::Arm> analysis_arm(const Arm& arm) {
   if (arm.name == "worm3dof") return an::make_worm3dof_arm(arm.model);
-  throw CliError::input("analyze knows only worm3dof, not '" + arm.name + "'");
+  if (arm.name == "lingxtend") return an::make_lingxtend_arm(arm.lingxtend);
+  throw CliError::input("analyze knows only worm3dof and lingxtend, not '" + arm.name + "'");
 }
 
 Json interval_json(const an::Interval& r, double scale) {
@@ -142,6 +145,7 @@ std::vector<std::string> write_outputs(const std::filesystem::path& dir, bool fi
 Output run_workspace(const AnalyzeState& st, const Arm& arm, const an::Arm& a,
                      const std::filesystem::path& dir, const std::string& command) {
   an::WorkspaceOptions opt;
+  if (arm.kind == ArmKind::Lingxtend) opt.samples = an::lingxtend_paper::k_workspace_samples;
   if (!st.samples.empty())
     opt.samples = static_cast<std::uint64_t>(
         whole_number(st.samples, "--samples", k_min_workspace_samples, k_max_workspace_samples));
@@ -388,6 +392,10 @@ Output run_analyze(const AnalyzeState& st, const Arm& arm) {
     refuse(st.threads, "--threads", "workspace", kind);
     if (kind == "circle") refuse(st.side, "--side", "square", kind);
   }
+  if (kind != "workspace" && arm.kind == ArmKind::Lingxtend)
+    throw CliError::input("analyze " + kind +
+                          " works only for --arm worm3dof; for lingxtend only the workspace is "
+                          "analysed");
   const std::unique_ptr<an::Arm> a = analysis_arm(arm);
   const std::filesystem::path dir(unguard(st.out));
   std::string command = "tendril analyze " + kind;

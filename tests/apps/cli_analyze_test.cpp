@@ -92,6 +92,29 @@ TEST(CliAnalyze, WorkspaceWritesTablesFiguresAndReport) {
   expect_svg(dir / "workspace.svg");
 }
 
+TEST(CliAnalyze, LingxtendWorkspaceComparesWithTableTwo) {
+  const TempDir dir;
+  const CliRun r = run_tendril({"analyze", "workspace", "--arm", "lingxtend", "--samples", "20000",
+                                "--out", dir.str(), "--no-figures", "--json"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = r.json();
+  EXPECT_EQ(j["samples"], 20000);
+  EXPECT_TRUE(j["volume_m3"].is_null());  // redundant map: voxels only
+  // Across the rail within the serial reach (423 mm) of C's line y = 151 mm; at most 574 mm.
+  EXPECT_GE(j["envelope_mm"]["y"][0].get<double>(), 151.0 - 423.0 - 1e-6);
+  EXPECT_LE(j["envelope_mm"]["y"][1].get<double>(), 574.0 + 1e-6);
+  // Height within C's range [206.2, 475.2] mm plus or minus d4 = 118 mm.
+  EXPECT_GE(j["envelope_mm"]["z"][0].get<double>(), 88.2);
+  EXPECT_LE(j["envelope_mm"]["z"][1].get<double>(), 593.3);
+  const std::string report = read(dir / "report.md");
+  for (const char* row : {"## Paper vs. Tendril", "| workspace volume (Table II) | 1.4e+09 mm³ |",
+                          "vs. UR3", "vs. IRB 360-1/800", "envelope x (Fig. 9)",
+                          "envelope y (Fig. 9)", "envelope z (Fig. 9)"})
+    EXPECT_NE(report.find(row), std::string::npos) << row;
+  expect_error(run_tendril({"analyze", "circle", "--arm", "lingxtend", "--out", dir.str()}), 100,
+               "invalid_argument", 1, {"works only for --arm worm3dof"});
+}
+
 TEST(CliAnalyze, CircleReportsTheXzCircleLeavingItsRanges) {
   const TempDir dir;
   const bool figures = gnuplot_installed();

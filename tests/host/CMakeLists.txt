@@ -11,4 +11,5 @@ target_compile_definitions(lingxtend_model_file_test PRIVATE
 # and square studies.
 tendril_add_test(analysis_test
   SOURCES analysis_volume_test.cpp analysis_workspace_test.cpp analysis_tracking_test.cpp
+          analysis_lingxtend_test.cpp
   LIBS tendril::host)

@@ -13,13 +13,6 @@ namespace {
 
 constexpr double k_mm = 1e3;
 
-// The joint of the arm with this name, if any (the workspace names its sampled coordinates).
-const JointInfo* joint_named(const Arm& arm, const std::string& name) {
-  for (const JointInfo& j : arm.joints())
-    if (j.name == name) return &j;
-  return nullptr;
-}
-
 std::string breach_text(const Arm& arm, const std::vector<LimitBreach>& breaches) {
   std::string s;
   for (const LimitBreach& b : breaches) {
@@ -80,10 +73,9 @@ std::vector<std::string> write_workspace_tables(const Arm& arm, const WorkspaceR
   }
   if (r.has_volume_density) cols.push_back("abs_det_j_m3");
   std::vector<double> scale;
-  for (const std::string& n : names) {
-    const JointInfo* j = joint_named(arm, n);
-    const ColumnUnits u = column_units(j == nullptr || j->revolute);
-    cols.push_back(n + "_" + u.position);
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    const ColumnUnits u = column_units(!ws.sample_is_length(i));
+    cols.push_back(names[i] + "_" + u.position);
     scale.push_back(u.position_scale);
   }
   CsvWriter pts(dir / "workspace_points.csv", cols);

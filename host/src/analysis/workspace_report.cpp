@@ -4,6 +4,7 @@
 #include <string>
 
 #include "markdown.hpp"
+#include "tendril/host/analysis/lingxtend_arm.hpp"
 #include "tendril/host/analysis/paper.hpp"
 #include "tendril/host/analysis/report.hpp"
 #include "tendril/host/analysis/tables.hpp"
@@ -90,9 +91,7 @@ std::string workspace_report(const Arm& arm, const WorkspaceResult& r, const Rep
   const std::vector<Interval> box = ws.sample_box();
   for (std::size_t i = 0; i < names.size(); ++i) {
     const double scale = 180.0 / std::numbers::pi;
-    bool revolute = true;
-    for (const JointInfo& j : arm.joints())
-      if (j.name == names[i]) revolute = j.revolute;
+    const bool revolute = !ws.sample_is_length(i);
     const ColumnUnits u = column_units(revolute);
     coords += (i ? ", " : "") + names[i] + " in [" +
               text::fixed(box[i].min * (revolute ? scale : u.position_scale), 2) + ", " +
@@ -144,6 +143,11 @@ std::string workspace_report(const Arm& arm, const WorkspaceResult& r, const Rep
 
   if (arm.name() == "worm3dof") {
     s += "## Paper vs. Tendril\n\n" + paper_table(arm, r) + "\n";
+  } else if (const lingxtend::Model<double>* m = lingxtend_model_of(arm)) {
+    s += "## Paper vs. Tendril\n\n";
+    s += "The position map is redundant (the sliders and the yaw joints both move the tip along "
+         "the rail), so the volume is the voxel estimate alone.\n\n";
+    s += lingxtend_paper_table(*m, r) + "\n";
   }
   s += "## Files\n\n";
   if (!ctx.figures) s += "Figures were not drawn (--no-figures).\n\n";

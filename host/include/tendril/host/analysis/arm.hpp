@@ -51,6 +51,9 @@ class WorkspaceModel {
   virtual std::vector<Interval> sample_box() const = 0;
   // Names of the sampled coordinates, for output ("theta1", ...).
   virtual std::vector<std::string> sample_names() const = 0;
+  // Whether sampled coordinate i is a length (m, shown in mm) rather than an angle (rad, shown
+  // in deg). Every coordinate is an angle unless an arm says otherwise.
+  virtual bool sample_is_length(std::size_t) const { return false; }
 
   // Evaluates `n` samples: `q` holds n rows of sample_box().size() coordinates. Called from
   // several threads at once; must not modify shared state.

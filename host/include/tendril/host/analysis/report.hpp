@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "tendril/arms/lingxtend_model.hpp"
 #include "tendril/host/analysis/arm.hpp"
 #include "tendril/host/analysis/tracking.hpp"
 #include "tendril/host/analysis/workspace.hpp"
@@ -21,6 +22,10 @@ struct ReportContext {
 };
 
 std::string workspace_report(const Arm& arm, const WorkspaceResult& r, const ReportContext& ctx);
+
+// The LingXtend paper's Table II and Fig. 9 envelope against the computed workspace (a Markdown
+// table), for workspace_report().
+std::string lingxtend_paper_table(const lingxtend::Model<double>& m, const WorkspaceResult& r);
 
 // `kind` is "circle" or "square"; the paper's comparison covers the circles.
 std::string study_report(const Arm& arm, const std::string& kind,
