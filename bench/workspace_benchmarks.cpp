@@ -1,7 +1,7 @@
-// The Monte Carlo workspace of the worm-drive arm (host/analysis/workspace.hpp): forward
-// kinematics per core through the analysis interface, the whole sampler (FK, statistics and
-// occupancy bitmaps) on one core, and the sampler on every core. The target is 20 million
-// samples per second per core. A 1e8-sample run is `tendril analyze workspace --samples 1e8`;
+// The Monte Carlo workspace of both arms (host/analysis/workspace.hpp): forward kinematics per
+// core through the analysis interface, the whole sampler (FK, statistics and occupancy bitmaps)
+// on one core, and the sampler on every core. The target is 20 million worm3dof samples per
+// second per core. A 1e8-sample run is `tendril analyze workspace --samples 1e8`;
 // here the largest run is 1e7 samples so that `./run bench` stays quick.
 #include <benchmark/benchmark.h>
 
@@ -10,7 +10,9 @@
 #include <thread>
 #include <vector>
 
+#include "tendril/arms/lingxtend_model.hpp"
 #include "tendril/arms/worm3dof_model.hpp"
+#include "tendril/host/analysis/lingxtend_arm.hpp"
 #include "tendril/host/analysis/random.hpp"
 #include "tendril/host/analysis/workspace.hpp"
 #include "tendril/host/analysis/worm3dof_arm.hpp"
@@ -20,23 +22,27 @@ namespace {
 
 namespace an = host::analysis;
 
-const an::Arm& arm() {
-  static const std::unique_ptr<an::Arm> a =
+// Arm 0: worm3dof, arm 1: lingxtend.
+const an::Arm& arm(std::int64_t which) {
+  static const std::unique_ptr<an::Arm> worm =
       an::make_worm3dof_arm(worm3dof::default_model<double>());
-  return *a;
+  static const std::unique_ptr<an::Arm> lx =
+      an::make_lingxtend_arm(lingxtend::default_model<double>());
+  return which == 0 ? *worm : *lx;
 }
 
 // FK (with |det J| and the section coordinates) of batches of 256 seeded random configurations,
 // as the sampler calls it.
 void bm_workspace_fk(benchmark::State& state) {
-  const an::WorkspaceModel& ws = arm().workspace();
+  const an::WorkspaceModel& ws = arm(state.range(0)).workspace();
   const std::vector<an::Interval> box = ws.sample_box();
+  const std::size_t dims = box.size();
   constexpr std::size_t k_batch = 256;
   an::Xoshiro256Plus rng(5, 0, 0);
-  std::vector<double> q(k_batch * 3);
+  std::vector<double> q(k_batch * dims);
   for (std::size_t i = 0; i < k_batch; ++i)
-    for (std::size_t a = 0; a < 3; ++a)
-      q[i * 3 + a] = box[a].min + (box[a].max - box[a].min) * rng.uniform();
+    for (std::size_t a = 0; a < dims; ++a)
+      q[i * dims + a] = box[a].min + (box[a].max - box[a].min) * rng.uniform();
   std::vector<an::WorkspaceSample> out(k_batch);
   for (auto _ : state) {
     benchmark::DoNotOptimize(q.data());
@@ -53,8 +59,9 @@ void bm_workspace_sampler(benchmark::State& state) {
   an::WorkspaceOptions opt;
   opt.samples = static_cast<std::uint64_t>(state.range(0));
   opt.threads = static_cast<unsigned>(state.range(1));
+  const an::Arm& a = arm(state.range(2));
   for (auto _ : state) {
-    const an::WorkspaceResult r = an::sample_workspace(arm().workspace(), opt);
+    const an::WorkspaceResult r = an::sample_workspace(a.workspace(), opt);
     benchmark::DoNotOptimize(r.volume_m3.estimate);
   }
   state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()) * state.range(0));
@@ -66,15 +73,21 @@ void bm_workspace_sampler(benchmark::State& state) {
       benchmark::Counter::kIsRate);
 }
 
-BENCHMARK(bm_workspace_fk)->Name("workspace: worm3dof FK + |det J|, 256-sample batches");
+BENCHMARK(bm_workspace_fk)->Name("workspace: worm3dof FK + |det J|, 256-sample batches")->Arg(0);
+BENCHMARK(bm_workspace_fk)->Name("workspace: lingxtend FK + limits, 256-sample batches")->Arg(1);
 BENCHMARK(bm_workspace_sampler)
-    ->Name("workspace: sampler, 1 core")
-    ->Args({4000000, 1})
+    ->Name("workspace: worm3dof sampler, 1 core")
+    ->Args({4000000, 1, 0})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 BENCHMARK(bm_workspace_sampler)
-    ->Name("workspace: sampler, every core, 1e7 samples")
-    ->Args({10000000, 0})
+    ->Name("workspace: worm3dof sampler, every core, 1e7 samples")
+    ->Args({10000000, 0, 0})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+BENCHMARK(bm_workspace_sampler)
+    ->Name("workspace: lingxtend sampler, 1 core")
+    ->Args({1000000, 1, 1})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 
