@@ -14,6 +14,7 @@
 
 #include "tendril/arms/lingxtend.hpp"
 #include "tendril/arms/lingxtend_model.hpp"
+#include "model_file_testing.hpp"
 #include "tendril/host/model_file.hpp"
 
 namespace tendril::host {
@@ -137,20 +138,12 @@ TEST(LingxtendModelFile, TheFileMeetsThePapersGeometry) {
 }
 
 std::string edited(const std::string& from, const std::string& to) {
-  std::string text(builtin_model_text("lingxtend"));
-  const auto at = text.find(from);
-  EXPECT_NE(at, std::string::npos) << from;
-  return text.replace(at, from.size(), to);
+  return test::edited_model("lingxtend", from, to);
 }
 
 void expect_error(const std::string& text, const std::string& needle) {
-  try {
-    parse_lingxtend(text, "test.yaml");
-    FAIL() << "no error; expected one mentioning " << needle;
-  } catch (const ModelError& e) {
-    EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
-    EXPECT_NE(std::string(e.what()).find("test.yaml"), std::string::npos) << e.what();
-  }
+  test::expect_model_error([](const std::string& t, const std::string& o) { return parse_lingxtend(t, o); },
+                           text, needle);
 }
 
 TEST(LingxtendModelFile, BadFilesNameTheKey) {

@@ -11,6 +11,7 @@
 #include <string>
 
 #include "tendril/arms/worm3dof_model.hpp"
+#include "model_file_testing.hpp"
 #include "tendril/host/model_file.hpp"
 
 namespace tendril::host {
@@ -104,20 +105,12 @@ TEST(ModelFile, Theta4RangeIsTable1sDerivedRow) {
 }
 
 std::string edited(const std::string& from, const std::string& to) {
-  std::string text(builtin_model_text("worm3dof"));
-  const auto at = text.find(from);
-  EXPECT_NE(at, std::string::npos) << from;
-  return text.replace(at, from.size(), to);
+  return test::edited_model("worm3dof", from, to);
 }
 
 void expect_error(const std::string& text, const std::string& needle) {
-  try {
-    parse_worm3dof(text, "test.yaml");
-    FAIL() << "no error; expected one mentioning " << needle;
-  } catch (const ModelError& e) {
-    EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
-    EXPECT_NE(std::string(e.what()).find("test.yaml"), std::string::npos) << e.what();
-  }
+  test::expect_model_error([](const std::string& t, const std::string& o) { return parse_worm3dof(t, o); },
+                           text, needle);
 }
 
 TEST(ModelFile, BadFilesNameTheKey) {
