@@ -1,0 +1,2 @@
+# Simulation: the drive-train plant, the virtual arm (controller + plant behind a pty).
+add_subdirectory(plant)

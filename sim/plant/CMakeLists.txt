@@ -1,0 +1,1 @@
+# The worm arm's drive-train plant model.
