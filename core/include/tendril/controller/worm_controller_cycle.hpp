@@ -1,0 +1,291 @@
+// The worm-arm controller's control cycle: WormController::step() and its parts (included by
+// worm_controller.hpp; not a header to include on its own).
+//
+// Order within a cycle, each fault ending it with the outputs off:
+//   1. time step from the timestamps (u32 differences survive the clock's wrap);
+//   2. encoders: plausibility of the jump, then axis and joint angles; every 10 ms the
+//      endpoint by FK and the speed monitor;
+//   3. the link watchdog (a controlled stop, or at once when jogging);
+//   4. jogging: open-loop duty on the jogged motors; position control: the target at the
+//      motion's time, IK, the axis setpoints and their rates, the PIDs;
+//   5. the monitors on what is about to be applied; then the bridges;
+//   6. progress: end of a motion (in position or settled), stops and holds completed.
+#pragma once
+
+#include "tendril/controller/worm_controller.hpp"
+
+namespace tendril {
+namespace controller {
+
+template <typename T, typename Hal>
+void WormController<T, Hal>::step(u32 now_us) {
+  if (!begun_) return;
+  const u32 dt_us = first_step_ ? period_us_ : now_us - last_us_;
+  first_step_ = false;
+  last_us_ = now_us;
+  if (dt_us == 0) return;
+  uptime_us_ += dt_us;
+  while (uptime_us_ >= 1000000u) {
+    uptime_us_ -= 1000000u;
+    ++uptime_s_;
+  }
+  const T dt = static_cast<T>(dt_us) * static_cast<T>(1e-6);
+
+  hal_.read_encoders(raw_);
+  const Fault<T> jump = check_encoder_jumps(prev_raw_, raw_, max_plausible_counts(model_, dt));
+  for (usize i = 0; i < 3; ++i) {
+    if (raw_[i] != prev_raw_[i]) last_change_us_[i] = now_us;
+    prev_raw_[i] = raw_[i];
+  }
+  measure();
+  if (jump.raised() && state_ != protocol::State::Alarm) raise(jump);
+
+  fk_accum_us_ += dt_us;
+  if (fk_accum_us_ >= k_fk_period_us) {
+    p_meas_ = worm3dof::forward(model_, q_meas_).p_m;
+    if (motion_.phase() == ActiveMotion<T>::Phase::Joints) p_set_ = worm3dof::forward(model_, q_set_).p_m;
+    // At rest with the motors off the worm gears hold the arm where it is (a motor may coast a
+    // little after its last drive): that is where the next motion starts.
+    if (calibrated_ && state_ == protocol::State::Idle) hold_at(Pose<T>{p_meas_, q_meas_});
+    if (calibrated_ && driven_state()) {
+      const T cap = reduce_ramp_ ? params_[ParamId::MaxSpeedMmS] / static_cast<T>(1000) : endpoint_cap_m_s();
+      const Fault<T> f = speed_.update(p_meas_, a_meas_, static_cast<T>(fk_accum_us_) * static_cast<T>(1e-6), cap,
+                                       worm3dof::max_axis_speed_rad_s(model_),
+                                       params_[ParamId::SpeedTolPct] / static_cast<T>(100));
+      if (f.raised()) raise(f);
+    } else {
+      speed_.reset();
+    }
+    fk_accum_us_ = 0;
+  }
+  if (state_ == protocol::State::Alarm) {
+    hal_.outputs_off();  // every cycle: whatever else happened, nothing drives
+    return;
+  }
+
+  const u32 timeout_us = static_cast<u32>(params_[ParamId::LinkTimeoutMs]) * 1000u;
+  if (timeout_us > 0 && moving_state() && !stopping_ && link_.silence_us(now_us) > timeout_us) {
+    const Fault<T> f = make_fault(Status::LinkTimeout, 0,
+                                  static_cast<T>(link_.silence_us(now_us) / 1000u),
+                                  params_[ParamId::LinkTimeoutMs]);
+    if (state_ == protocol::State::Jogging) {
+      raise(f);
+      return;
+    }
+    begin_stop(f);
+    if (state_ == protocol::State::Alarm) return;
+  }
+
+  switch (state_) {
+    case protocol::State::Jogging:
+      jog_cycle(dt_us);
+      break;
+    case protocol::State::Moving:
+    case protocol::State::Tracking:
+    case protocol::State::Holding:
+      position_cycle(dt_us, dt);
+      break;
+    default:
+      break;
+  }
+}
+
+template <typename T, typename Hal>
+void WormController<T, Hal>::jog_cycle(u32 dt_us) {
+  Vec3<T> v{};
+  for (usize i = 0; i < 3; ++i) {
+    v[i] = static_cast<T>(jog_dir_[i]) * jog_duty_[i] * control::max_motor_voltage(bridges_[i]);
+  }
+  const control::WormBridgeCommands c = control::worm_bridge_commands(bridges_, v);
+  T duty[3];
+  for (usize i = 0; i < 3; ++i) {
+    duty[i] = c.channel[i].command.brake ? static_cast<T>(0)
+                                         : static_cast<T>(c.channel[i].command.duty) /
+                                               static_cast<T>(bridges_[i].pwm_top);
+  }
+  Fault<T> f = stall_.update(duty, raw_, dt_us, params_[ParamId::StallDutyPct] / static_cast<T>(100),
+                             static_cast<u32>(params_[ParamId::StallMs]) * 1000u);
+  // A jog may bring a joint back inside its range; only going further out than the margin
+  // (or than where the jog started, if that was outside) trips.
+  for (usize j = 0; j < 4 && !f.raised() && calibrated_; ++j) {
+    const worm3dof::Range<T> r = worm3dof::joint_range(soft_, j);
+    const T excess = q_meas_[j] < r.min ? r.min - q_meas_[j] : q_meas_[j] - r.max;
+    if (excess > jog_excess_[j] + deg(static_cast<T>(0.05))) {
+      f = make_fault(Status::SoftLimit, static_cast<i8>(j + 1), math::rad_to_deg(q_meas_[j]),
+                     math::rad_to_deg(q_meas_[j] < r.min ? r.min : r.max));
+    }
+  }
+  if (f.raised()) {
+    raise(f);
+    return;
+  }
+  for (usize i = 0; i < 3; ++i) volts_[i] = control::motor_voltage(bridges_[i], c.channel[i].command);
+  const control::HBridgeCommand cmd[3] = {c.channel[0].command, c.channel[1].command,
+                                          c.channel[2].command};
+  hal_.write_bridges(cmd);
+}
+
+template <typename T, typename Hal>
+bool WormController<T, Hal>::solve_target(const Vec3<T>& p) {
+  worm3dof::IkOptions<T> opt = worm3dof::default_ik_options<T>();
+  opt.theta1_on_axis_rad = theta1_hint_;
+  const worm3dof::IkResult<T> ik = worm3dof::inverse(model_, p, opt);
+  if (ik.status != Status::Ok) {
+    raise(ik_fault(ik, Status::SoftLimit));
+    return false;
+  }
+  q_set_ = ik.q;
+  p_set_ = p;
+  theta1_hint_ = ik.q[0];
+  return true;
+}
+
+template <typename T, typename Hal>
+bool WormController<T, Hal>::evaluate_target(u32 dt_us, T dt) {
+  if (motion_.active()) {
+    const T s = feed_.update(dt);
+    const T inc = s * static_cast<T>(dt_us) + tau_frac_us_;
+    const u32 whole = static_cast<u32>(inc);
+    tau_us_ += whole;
+    tau_frac_us_ = inc - static_cast<T>(whole);
+    const T tau = tau_s();
+    if (motion_.phase() == ActiveMotion<T>::Phase::Joints) {
+      q_set_ = motion_.joints(model_, tau);
+      return true;
+    }
+    return solve_target(motion_.position(tau));
+  }
+  if (point_mode_) {
+    const T cap = math::min(params_[ParamId::SpeedMmS] / static_cast<T>(1000), endpoint_cap_m_s());
+    const Vec3<T> p = pm_.update(dt, cap, params_[ParamId::PathAccelMmS2] / static_cast<T>(1000));
+    return solve_target(p);
+  }
+  return true;  // a fixed hold
+}
+
+template <typename T, typename Hal>
+void WormController<T, Hal>::position_cycle(u32 dt_us, T dt) {
+  if (!evaluate_target(dt_us, dt)) return;
+  a_set_ = control::worm_axis_targets(q_set_);
+  const T inv_dt = static_cast<T>(1) / dt;
+  const Vec3<T> v = inv_dt * (a_set_ - a_set_prev_);
+  alpha_set_ = inv_dt * (v - v_set_);
+  v_set_ = v;
+  a_set_prev_ = a_set_;
+
+  Vec3<T> u{};
+  for (usize i = 0; i < 3; ++i) {
+    if (structure_ == Structure::TendrilPid) {
+      u[i] = pid_[i].step(a_set_[i], a_meas_[i], dt, v[i]);
+    } else {
+      const T lim = params_.v[i * 5 + 4];
+      u[i] = math::clamp(paper_[i].step(a_set_[i], a_meas_[i], dt), -lim, lim);
+    }
+  }
+  const control::WormBridgeCommands c = control::worm_bridge_commands(bridges_, u);
+  Vec3<T> applied{};
+  T duty[3];
+  for (usize i = 0; i < 3; ++i) {
+    applied[i] = control::motor_voltage(bridges_[i], c.channel[i].command);
+    duty[i] = c.channel[i].command.brake ? static_cast<T>(0)
+                                         : static_cast<T>(c.channel[i].command.duty) /
+                                               static_cast<T>(bridges_[i].pwm_top);
+  }
+
+  Fault<T> f = check_following_error(a_set_, a_meas_, deg(params_[ParamId::FollowErrDeg]));
+  if (!f.raised()) f = check_soft_limits(soft_, q_meas_, deg(params_[ParamId::SoftMarginDeg]));
+  const Fault<T> stall = stall_.update(duty, raw_, dt_us, params_[ParamId::StallDutyPct] / static_cast<T>(100),
+                                       static_cast<u32>(params_[ParamId::StallMs]) * 1000u);
+  if (!f.raised()) f = stall;
+  i16 ma[3] = {0, 0, 0};
+  if (collision_params_.use_current) hal_.read_currents(ma);
+  const Fault<T> hit = collision_.update(applied, a_meas_, alpha_set_, ma, collision_params_, dt);
+  if (!f.raised()) f = hit;
+  if (f.raised()) {
+    raise(f);
+    return;
+  }
+  volts_ = applied;
+  const control::HBridgeCommand cmd[3] = {c.channel[0].command, c.channel[1].command,
+                                          c.channel[2].command};
+  hal_.write_bridges(cmd);
+  progress(dt_us);
+}
+
+template <typename T, typename Hal>
+void WormController<T, Hal>::progress(u32 dt_us) {
+  if (motion_.active()) {
+    const bool still = !feed_.ramping() && feed_.value() == 0;
+    if (stopping_) {
+      if (still) finish_stop();
+      return;
+    }
+    if (reduce_ramp_ && !feed_.ramping()) reduce_ramp_ = false;
+    if (feed_hold_ && still) state_ = protocol::State::Holding;
+    if (tau_s() < motion_.duration()) return;
+    if (motion_.phase() == ActiveMotion<T>::Phase::Approach && feed_hold_) return;  // shape waits
+    settle_us_ += dt_us;
+    T worst = 0;
+    for (usize i = 0; i < 3; ++i) worst = math::max(worst, math::fabs(a_set_[i] - a_meas_[i]));
+    const bool in_position = worst <= deg(params_[ParamId::InPositionDeg]);
+    if (!in_position && settle_us_ < static_cast<u32>(params_[ParamId::SettleMs]) * 1000u) return;
+    if (motion_.phase() == ActiveMotion<T>::Phase::Approach) {
+      if (motion_.start_shape(plan_limits()) != Status::Ok) {
+        go_idle();
+        return;
+      }
+      begin_motion_phase();
+      return;
+    }
+    complete_motion();
+    return;
+  }
+  if (point_mode_) {
+    const bool at_rest = pm_.at_target() && norm(pm_.velocity()) == 0;
+    if (stopping_) {
+      if (at_rest) finish_stop();
+      return;
+    }
+    if (!queue_.empty() && at_rest) {
+      point_mode_ = false;
+      start_next();
+    }
+    return;
+  }
+  // Holding without a motion: a feed hold that caught a motion's end.
+  if (feed_hold_) return;
+  if (!queue_.empty()) {
+    start_next();
+  } else {
+    go_idle();
+  }
+}
+
+template <typename T, typename Hal>
+void WormController<T, Hal>::complete_motion() {
+  usize axis = 0;
+  T worst = 0;
+  for (usize i = 0; i < 3; ++i) {
+    const T e = a_set_[i] - a_meas_[i];
+    if (math::fabs(e) > math::fabs(worst)) {
+      worst = e;
+      axis = i;
+    }
+  }
+  const bool joints = motion_.phase() == ActiveMotion<T>::Phase::Joints;
+  motion_.clear();
+  if (joints) p_set_ = worm3dof::forward(model_, q_set_).p_m;
+  push_event(protocol::EventKind::MotionComplete,
+             make_fault(Status::Ok, static_cast<i8>(axis + 1), math::rad_to_deg(worst),
+                        params_[ParamId::InPositionDeg]));
+  if (feed_hold_) {
+    state_ = protocol::State::Holding;
+  } else if (!queue_.empty()) {
+    start_next();
+  } else {
+    go_idle();
+  }
+}
+
+}  // namespace controller
+}  // namespace tendril

@@ -1,0 +1,206 @@
+// A fake HAL on a simple three-axis plant, and a rig that runs the worm-arm controller on it.
+//
+// Each drive axis is a DC gearmotor driving its joint pulley, seen from the motor voltage:
+//   tau w' + w = K (V - V_load),   theta' = w        (tau 50 ms, K = 1.759 rad/s / 24 V)
+// advanced exactly over 0.1 ms sub-steps with the bridge command held (as tests/control). The
+// worm gears are not back-drivable: an unpowered axis stops (V = 0 decays w) and nothing
+// else moves it. The encoder gives the quadrature count of the axis angle (20533 counts per
+// axis turn) plus a power-up offset. Faults to inject: a blocked axis (an obstacle: w = 0), an
+// axis forced to a speed (something pushing it), an encoder jump, a silent host. The motor
+// current is (V - K_e w) / R, reported when `current_fitted`.
+#pragma once
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <vector>
+
+#include "tendril/arms/worm3dof_drive.hpp"
+#include "tendril/control/hbridge.hpp"
+#include "tendril/controller/worm_controller.hpp"
+
+namespace tendril::controller::test {
+
+struct AxisPlant {
+  double tau_s = 0.05;
+  double gain = (28.0 * 2.0 * M_PI / 60.0) * 24.0 / 40.0 / 24.0;  // (rad/s)/V
+  double theta = 0;  // axis angle (rad), 0 in the calibration posture
+  double omega = 0;
+  bool blocked = false;
+  bool forced = false;
+  double forced_omega = 0;
+
+  void advance(double v, double h) {
+    if (blocked) {
+      omega = 0;
+      return;
+    }
+    if (forced) {
+      omega = forced_omega;
+      theta += omega * h;
+      return;
+    }
+    const double w_ss = gain * v;
+    const double a = std::exp(-h / tau_s);
+    theta += w_ss * h + (omega - w_ss) * tau_s * (1 - a);
+    omega = w_ss + (omega - w_ss) * a;
+  }
+};
+
+struct FakeHal {
+  std::array<AxisPlant, 3> axis{};
+  std::array<std::int32_t, 3> count_offset{{1000, -500, 42}};  // counts at power-up posture
+  std::array<std::int32_t, 3> glitch{{0, 0, 0}};               // added to the counts read
+  bool enabled = false;  // bridges driving (false after outputs_off)
+  std::array<control::HBridgeCommand, 3> cmd{};
+  long writes = 0;
+  long offs = 0;
+  std::uint16_t gripper_us = 0;
+  bool current_fitted = false;
+  double r_ohm = 8.0;
+  std::vector<std::uint8_t> store;  // empty: nothing stored yet
+  bool store_fails = false;
+  control::HBridgeParams<double> bridge = control::l298n_worm_arm_params<double>();
+  double counts_per_rad = worm3dof::counts_per_axis_rev(worm3dof::default_model<double>()) / (2 * M_PI);
+
+  void read_encoders(i32 (&c)[3]) {
+    for (int i = 0; i < 3; ++i) {
+      c[i] = count_offset[i] + static_cast<i32>(std::lround(axis[i].theta * counts_per_rad)) + glitch[i];
+    }
+  }
+  double volts(int i) const { return enabled ? control::motor_voltage(bridge, cmd[i]) : 0.0; }
+  void read_currents(i16 (&ma)[3]) {
+    const double ke = 24.0 / ((28.0 * 2.0 * M_PI / 60.0) * 24.0 / 40.0);
+    for (int i = 0; i < 3; ++i) {
+      const double amps = current_fitted ? (volts(i) - ke * axis[i].omega) / r_ohm : 0.0;
+      ma[i] = static_cast<i16>(std::lround(std::fabs(amps) * 1000));
+    }
+  }
+  void write_bridges(const control::HBridgeCommand (&c)[3]) {
+    for (int i = 0; i < 3; ++i) cmd[i] = c[i];
+    enabled = true;
+    ++writes;
+  }
+  void outputs_off() {
+    enabled = false;
+    ++offs;
+  }
+  void write_gripper_us(u16 us) { gripper_us = us; }
+  bool load_params(u8* dst, usize n) {
+    if (store.empty()) return false;
+    for (usize i = 0; i < n; ++i) dst[i] = i < store.size() ? store[i] : 0xFF;
+    return true;
+  }
+  bool store_params(const u8* src, usize n) {
+    if (store_fails) return false;
+    store.assign(src, src + n);
+    return true;
+  }
+
+  // Advances the plant by h seconds in 0.1 ms sub-steps with the present commands.
+  void advance(double h) {
+    const int n = std::max(1, static_cast<int>(std::lround(h / 1e-4)));
+    for (int k = 0; k < n; ++k)
+      for (int i = 0; i < 3; ++i) axis[i].advance(volts(i), h / n);
+  }
+};
+
+// The controller on the fake plant with a clock and a host that keeps the link alive.
+template <typename T>
+struct Rig {
+  FakeHal hal;
+  WormController<T, FakeHal> ctl{hal};
+  std::uint32_t now = 0;
+  bool host_alive = true;   // send '?' every 100 ms
+  std::uint32_t last_poll = 0;
+  std::vector<protocol::Event<T>> events;
+
+  explicit Rig(std::uint32_t start_us = 0) : now(start_us) {}
+
+  void begin() {
+    ctl.begin(now);
+    last_poll = now;
+    drain();
+  }
+
+  void drain() {
+    protocol::Event<T> e;
+    while (ctl.poll_event(e)) events.push_back(e);
+  }
+
+  // One loop period: the plant moves under the last commands, then the controller cycles.
+  void cycle() {
+    const std::uint32_t p = ctl.loop_period_us();
+    hal.advance(p * 1e-6);
+    now += p;
+    if (host_alive && now - last_poll >= 100000u) {
+      ctl.realtime(protocol::Realtime::StatusQuery, now);
+      last_poll = now;
+    }
+    ctl.step(now);
+    drain();
+  }
+
+  void run(double seconds) {
+    const long n = std::lround(seconds * 1e6 / ctl.loop_period_us());
+    for (long k = 0; k < n; ++k) cycle();
+  }
+
+  // Runs until pred() holds or `limit_s` passes; returns whether it held.
+  template <typename F>
+  bool run_until(F pred, double limit_s) {
+    const long n = std::lround(limit_s * 1e6 / ctl.loop_period_us());
+    for (long k = 0; k < n; ++k) {
+      if (pred()) return true;
+      cycle();
+    }
+    return pred();
+  }
+
+  protocol::Reply<T> send(protocol::Verb v, std::initializer_list<double> args = {}, u8 selector = 0,
+                          i8 direction = 0, const char* name = "") {
+    protocol::Request<T> r{};
+    r.verb = v;
+    r.selector = selector;
+    r.direction = direction;
+    r.argc = 0;
+    for (double a : args) r.arg[r.argc++] = static_cast<T>(a);
+    for (usize i = 0; name[i] != 0 && i < protocol::k_max_name; ++i) r.name[i] = name[i];
+    const protocol::Reply<T> rep = ctl.handle(r, now);
+    drain();
+    return rep;
+  }
+
+  protocol::Reply<T> set(const char* name, double value) {
+    return send(protocol::Verb::Set, {value}, 0, 0, name);
+  }
+
+  // Power-up, a moment at rest, calibration at the canonical posture.
+  void calibrated() {
+    begin();
+    run(0.15);
+    send(protocol::Verb::Calibrate);
+  }
+
+  bool idle() const { return ctl.state() == protocol::State::Idle; }
+
+  long count(protocol::EventKind k) const {
+    long n = 0;
+    for (const auto& e : events) n += e.kind == k;
+    return n;
+  }
+
+  // Measured endpoint (m) from the plant's true axis angles.
+  Vec3<double> true_endpoint() const {
+    const auto m = worm3dof::default_model<double>();
+    const Vec3<double> a{{hal.axis[0].theta, hal.axis[1].theta, hal.axis[2].theta}};
+    return worm3dof::forward(m, worm3dof::joints_from_control(m, worm3dof::control_from_axis(a))).p_m;
+  }
+};
+
+using Scalars = ::testing::Types<float, double>;
+
+}  // namespace tendril::controller::test
