@@ -111,12 +111,24 @@ inline Status plan_line(const Vec3<T>& a, const Vec3<T>& b, T speed, const PlanL
                   motion::PathLimits<T>{speed, lim.path_accel, lim.path_jerk});
 }
 
-// Checks a Cartesian trajectory on the soft model; Ok or the first offending sample.
+// Checks a Cartesian trajectory on the soft model; Ok or the first offending sample. A
+// trajectory refused for a drive limit is scanned on for a target outside the joint ranges,
+// which is reported instead: going slower cures the first, nothing cures the second.
 template <typename T>
 inline Fault<T> check_cartesian(const worm3dof::Model<T>& soft,
                                 const motion::CartesianTrajectory<T, k_path_capacity>& tr,
                                 const PlanLimits<T>& lim) {
-  return trajectory_fault(soft, worm3dof::check(soft, tr, lim.axis, check_step_s(tr.duration())));
+  const T step = check_step_s(tr.duration());
+  const worm3dof::TrajectoryCheck<T> c = worm3dof::check(soft, tr, lim.axis, step);
+  if (c.status == Status::Infeasible) {
+    worm3dof::IkOptions<T> opt = worm3dof::default_ik_options<T>();
+    for (T t = c.time_s; t < tr.duration() + step; t += step) {
+      const worm3dof::IkResult<T> ik = worm3dof::inverse(soft, tr.position(math::min(t, tr.duration())), opt);
+      if (ik.status != Status::Ok) return ik_fault(ik, ik.status);
+      opt.theta1_on_axis_rad = ik.q[0];
+    }
+  }
+  return trajectory_fault(soft, c);
 }
 
 // Samples of a joint move taken to find its peak endpoint speed and theta3's extremes.

@@ -173,10 +173,15 @@ void WormController<T, Hal>::position_cycle(u32 dt_us, T dt) {
   v_set_ = v;
   a_set_prev_ = a_set_;
 
+  // Feed-forward: a first-order motor needs K_e (v + tau_m alpha) for the axis to follow the
+  // setpoint, and the derivative on the measurement takes kd v away; the PID's kff (about
+  // K_e + kd) multiplies v_ff, so the acceleration part enters as K_e tau_m alpha / kff.
   Vec3<T> u{};
   for (usize i = 0; i < 3; ++i) {
     if (structure_ == Structure::TendrilPid) {
-      u[i] = pid_[i].step(a_set_[i], a_meas_[i], dt, v[i]);
+      const T kff = pid_[i].gains().kff;
+      const T c = kff > 0 ? collision_params_.k_emf_v_s * collision_params_.tau_s / kff : static_cast<T>(0);
+      u[i] = pid_[i].step(a_set_[i], a_meas_[i], dt, v[i] + c * alpha_set_[i]);
     } else {
       const T lim = params_.v[i * 5 + 4];
       u[i] = math::clamp(paper_[i].step(a_set_[i], a_meas_[i], dt), -lim, lim);
