@@ -33,6 +33,17 @@ add_library(tendril_host
   src/analysis/workspace_figures.cpp
   src/analysis/workspace_report.cpp
   src/analysis/worm3dof_arm.cpp
+  src/link/device_server.cpp
+  src/link/fd_stream.cpp
+  src/link/line_assembler.cpp
+  src/link/line_client.cpp
+  src/link/line_format.cpp
+  src/link/link_error.cpp
+  src/link/pty.cpp
+  src/link/serial_port.cpp
+  src/link/signal_stop.cpp
+  src/link/status_fields.cpp
+  src/link/symlink.cpp
   ${embedded_cpp})
 target_include_directories(tendril_host PUBLIC include PRIVATE src)
 target_link_libraries(tendril_host PUBLIC tendril::core PRIVATE yaml-cpp)
