@@ -15,3 +15,12 @@ if(TENDRIL_AVR_CHECK)
                    -DOUT=${CMAKE_CURRENT_BINARY_DIR}/protocol_on_avr.elf
                    -P ${PROJECT_SOURCE_DIR}/tests/avr/build_core_on_avr.cmake)
 endif()
+
+# The libFuzzer target (fuzz/) built with clang and run briefly with a fixed seed; `./run fuzz
+# SECONDS` runs it longer.
+find_program(TENDRIL_CLANGXX NAMES clang++-14 clang++ REQUIRED)
+add_test(NAME protocol.fuzz_session_briefly
+         COMMAND ${CMAKE_COMMAND} -DCLANGXX=${TENDRIL_CLANGXX} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+                 -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/fuzz -DSECONDS=15 -DSEED=1
+                 -P ${PROJECT_SOURCE_DIR}/fuzz/run_fuzzer.cmake)
+set_tests_properties(protocol.fuzz_session_briefly PROPERTIES TIMEOUT 300)
