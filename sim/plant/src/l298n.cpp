@@ -101,7 +101,9 @@ CircuitStep ArmatureCircuit::advance(const L298nParams& p, double resistance_ohm
   const BridgeState on = pn.in1 != pn.in2
                              ? (pn.in1 ? BridgeState::DriveForward : BridgeState::DriveReverse)
                              : (pn.in1 ? BridgeState::BrakeHigh : BridgeState::BrakeLow);
-  const double vs = cond.supply_on ? p.supply_v : 0.0;
+  // With the supply off the rail keeps its capacitors' charge: the bridge sources nothing,
+  // and a flowing current still decays through the diodes into it.
+  const double vs = p.supply_v;
   const double v_drive = vs - p.source_drop_v - p.sink_drop_v;
   const double avg_u = (on == BridgeState::DriveForward ? 1.0 : -1.0) * duty * v_drive;
   Accumulator acc;
@@ -135,10 +137,10 @@ CircuitStep ArmatureCircuit::advance(const L298nParams& p, double resistance_ohm
           to_zero = true;
         }
       }
-      const double e = std::exp(-len / tau);
+      const double rise = -std::expm1(-len / tau);  // 1 - exp(-len / tau), exact for short pieces
       const double i0 = current_a_;
-      const double q = i_inf * len + (i0 - i_inf) * tau * (1.0 - e);
-      current_a_ = to_zero ? 0.0 : i_inf + (i0 - i_inf) * e;
+      const double q = i_inf * len + (i0 - i_inf) * tau * rise;
+      current_a_ = to_zero ? 0.0 : i0 + (i_inf - i0) * rise;
       if (d * current_a_ < 0) current_a_ = 0;  // rounding at a zero
       acc.charge += q;
       acc.volt_s += c.u * len - c.r * q;

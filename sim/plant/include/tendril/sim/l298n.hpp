@@ -81,7 +81,8 @@ struct CircuitStep {
 
 // Conditions of the channel that are not pin levels.
 struct CircuitConditions {
-  bool supply_on;   // false: the bridge cannot source anything; every state is "off"
+  bool supply_on;   // false: the bridge sources nothing (every state is "off"); the rail's
+                    // capacitors keep it charged, so the diodes still return a current
   bool wire_open;   // a motor lead disconnected: no current at all
   bool reversed;    // the motor's leads swapped: IN1 high turns it backwards
 };
