@@ -223,12 +223,12 @@ class CollisionMonitor {
     const T k = dt_s / (p.filter_s + dt_s);
     for (usize i = 0; i < 3; ++i) {
       const T w = (axes[i] - a_[i]) / dt_s;
-      T effort;
+      T effort = v[i] - p.k_emf_v_s * w;
       if (p.use_current) {
+        // The sense resistor gives the magnitude; the sign is that of V - K_e w (a motor
+        // braking against its own back-EMF draws current the other way).
         const T amps = static_cast<T>(ma[i] < 0 ? -ma[i] : ma[i]) / static_cast<T>(1000);
-        effort = (v[i] < 0 ? -amps : amps) * p.r_ohm;
-      } else {
-        effort = v[i] - p.k_emf_v_s * w;
+        effort = (effort < 0 ? -amps : amps) * p.r_ohm;
       }
       const T predicted = p.k_emf_v_s * p.tau_s * alpha[i];
       r_[i] += k * ((effort - predicted) - r_[i]);

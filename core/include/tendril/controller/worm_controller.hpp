@@ -468,7 +468,7 @@ class WormController {
   Vec3<T> volts_{};
   i8 jog_dir_[3] = {0, 0, 0};
   T jog_duty_[3] = {0, 0, 0};
-  T jog_excess_[4] = {0, 0, 0, 0};  // per joint: how far outside its soft range at jog start (rad)
+  T jog_excess_[4] = {0, 0, 0, 0};  // per joint: how far outside its soft range a jog may go (rad)
 
   // Monitors.
   SpeedMonitor<T> speed_;

@@ -145,7 +145,7 @@ typename WormController<T, Hal>::Reply WormController<T, Hal>::handle(const prot
         for (usize j = 0; j < 4; ++j) {
           const worm3dof::Range<T> rg = worm3dof::joint_range(soft_, j);
           const T out = q_meas_[j] < rg.min ? rg.min - q_meas_[j] : q_meas_[j] - rg.max;
-          jog_excess_[j] = math::max(out, deg(params_[ParamId::SoftMarginDeg]));
+          jog_excess_[j] = math::max(out + deg(static_cast<T>(0.2)), deg(params_[ParamId::SoftMarginDeg]));
         }
         state_ = protocol::State::Jogging;
       }

@@ -105,12 +105,12 @@ void WormController<T, Hal>::jog_cycle(u32 dt_us) {
   }
   Fault<T> f = stall_.update(duty, raw_, dt_us, params_[ParamId::StallDutyPct] / static_cast<T>(100),
                              static_cast<u32>(params_[ParamId::StallMs]) * 1000u);
-  // A jog may bring a joint back inside its range; only going further out than the margin
-  // (or than where the jog started, if that was outside) trips.
+  // A jog may bring a joint back inside its range; only going further out than the margin,
+  // or 0.2 deg further than where the jog started if that was already outside, trips.
   for (usize j = 0; j < 4 && !f.raised() && calibrated_; ++j) {
     const worm3dof::Range<T> r = worm3dof::joint_range(soft_, j);
     const T excess = q_meas_[j] < r.min ? r.min - q_meas_[j] : q_meas_[j] - r.max;
-    if (excess > jog_excess_[j] + deg(static_cast<T>(0.05))) {
+    if (excess > jog_excess_[j]) {
       f = make_fault(Status::SoftLimit, static_cast<i8>(j + 1), math::rad_to_deg(q_meas_[j]),
                      math::rad_to_deg(q_meas_[j] < r.min ? r.min : r.max));
     }
