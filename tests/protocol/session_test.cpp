@@ -242,11 +242,12 @@ TYPED_TEST(ProtocolSession, EventsAreDrained) {
   using T = TypeParam;
   Rig<T> r;
   r.dev.events.push_back(Event<T>{EventKind::Boot, Status::Ok, {}});
-  r.dev.events.push_back(Event<T>{EventKind::AlarmRaised, Status::Stall, {2, T(12), T(10)}});
+  r.dev.events.push_back(Event<T>{EventKind::AlarmRaised, Status::Stall, {2, T(85), T(80)}});
   r.dev.events.push_back(Event<T>{EventKind::MotionComplete, Status::Ok, {}});
   EXPECT_EQ(r.tick(0),
             (V{"event boot worm3dof 0.1.0",
-               "event alarm 513 stall: motor 2 driven at 12.00 V, encoder still (threshold 10.00 V)",
+               "event alarm 513 stall: motor 2 driven at 85.00 % duty, encoder still (threshold "
+               "80.00 %)",
                "event motion_complete"}));
   EXPECT_TRUE(r.tick(1).empty());
   for (int i = 0; i < 20; ++i) {

@@ -5,18 +5,19 @@
 // and the limit with their units. What index, value and limit mean is fixed per code here and
 // in docs/protocol.md ("Error messages"): the controller fills Detail to match.
 //   code                 index        value / limit                 example
+//   100 invalid_argument argument no. value / limit (0: none)      move argument 4: 0.5 not accepted
 //   101 constraint       joint        deg / required deg            J4 12.00 deg, required 10.00 deg
 //   200 out_of_reach     -            mm needed / mm the links span target 812.30 mm from the shoulder, links reach 760.00 mm
 //   201 joint_limit      joint        deg / the bound passed, deg   J3 -33.70 deg above its upper limit -35.00 deg
 //   202 singular         joint (0: endpoint)  distance deg (mm) / least deg (mm)
-//   300 infeasible       axis (0: endpoint)   deg/s (mm/s) needed / allowed
+//   300 infeasible       axis (0: endpoint)   deg/s (mm/s) needed / allowed (both 0: unknown)
 //   403 queue_full       -            - / queue capacity            queue holds 8 motions
 //   510 soft_limit       joint        deg / the bound passed, deg
 //   511 speed_limit      axis (0: endpoint)   deg/s (mm/s) / limit
 //   512 following_error  axis         lag deg / limit deg
-//   513 stall            motor        drive V / threshold V
+//   513 stall            motor        drive duty % / threshold %
 //   514 collision        motor        effort departure V / limit V
-//   515 link_timeout     -            silence s / limit s
+//   515 link_timeout     -            silence ms / limit ms
 //   517 params_version   -            stored version / expected version (integers)
 //   518 encoder_impl.    motor        jump counts / most possible counts
 //   519 loop_overrun     -            cycle ms / deadline ms
@@ -144,11 +145,19 @@ void put_detail_message(LineBuffer<C>& b, Status s, const Detail<T>& d, const Er
         }
         return;
       }
-      put_index(b, "J", d.index);
-      b.put("value ");
+      put_command(b, c);
+      if (d.index > 0) {
+        b.put(" argument ");
+        b.put_uint(static_cast<u32>(d.index));
+      }
+      b.put(": ");
       b.put_significant(d.value, 6);
-      b.put(", limit ");
-      b.put_significant(d.limit, 6);
+      b.put(" not accepted");
+      if (d.limit != 0) {
+        b.put(" (limit ");
+        b.put_significant(d.limit, 6);
+        b.put(')');
+      }
       return;
     case Status::ConstraintViolated:
       put_index(b, "J", d.index);
@@ -183,6 +192,15 @@ void put_detail_message(LineBuffer<C>& b, Status s, const Detail<T>& d, const Er
       return;
     }
     case Status::Infeasible:
+      if (d.value == 0 && d.limit == 0) {  // the planner names only the axis
+        if (d.index > 0) {
+          put_index(b, "axis ", d.index);
+        } else {
+          b.put("endpoint ");
+        }
+        b.put("cannot meet its limits");
+        return;
+      }
       put_axis_rate(b, d, " needed, ", " allowed");
       return;
     case Status::UnknownCommand:
@@ -231,9 +249,9 @@ void put_detail_message(LineBuffer<C>& b, Status s, const Detail<T>& d, const Er
     case Status::Stall:
       put_index(b, "motor ", d.index);
       b.put("driven at ");
-      put_quantity(b, d.value, "V");
-      b.put(", encoder still (threshold ");
-      put_quantity(b, d.limit, "V");
+      put_quantity(b, d.value, "%");
+      b.put(" duty, encoder still (threshold ");
+      put_quantity(b, d.limit, "%");
       b.put(')');
       return;
     case Status::Collision:
@@ -245,11 +263,15 @@ void put_detail_message(LineBuffer<C>& b, Status s, const Detail<T>& d, const Er
       return;
     case Status::LinkTimeout:
       b.put("host silent for ");
-      put_quantity(b, d.value, "s");
+      put_quantity(b, d.value, "ms");
       b.put(", limit ");
-      put_quantity(b, d.limit, "s");
+      put_quantity(b, d.limit, "ms");
       return;
     case Status::ParamsCorrupt:
+      if (c.has_request) {  // a set whose value could not be written
+        b.put("the parameters could not be stored");
+        return;
+      }
       b.put("stored parameters failed their checksum, defaults loaded");
       return;
     case Status::ParamsVersion:
