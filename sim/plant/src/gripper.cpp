@@ -54,20 +54,26 @@ void ServoGripper::step(double dt_s, bool powered) {
   const double goal = std::max(target_m_, floor_m());
   const double max_move = p_.slew_m_s * dt_s;
   opening_m_ += std::clamp(goal - opening_m_, -max_move, max_move);
-  if (object_ && opening_m_ > object_width_m_ + k_release_margin_m) {
+  if (object_ && opening_m_ <= object_width_m_ + k_rest_tolerance_m) gripped_ = true;
+  if (object_ && gripped_ && opening_m_ > object_width_m_ + k_release_margin_m) {
     object_ = false;  // released: the object drops away
+    gripped_ = false;
   }
 }
 
 bool ServoGripper::place_object(double width_m, double mass_kg) {
   if (!(width_m >= 0) || !(mass_kg >= 0) || width_m > opening_m_ + k_rest_tolerance_m) return false;
   object_ = true;
+  gripped_ = false;
   object_width_m_ = width_m;
   object_mass_kg_ = mass_kg;
   return true;
 }
 
-void ServoGripper::remove_object() { object_ = false; }
+void ServoGripper::remove_object() {
+  object_ = false;
+  gripped_ = false;
+}
 
 GripperState ServoGripper::state() const {
   GripperState s{};

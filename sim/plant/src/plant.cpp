@@ -420,6 +420,7 @@ void Plant::step(double dt_s) {
 }
 
 void Plant::refresh_state() {
+  (void)external_loads();  // loads, contact and endpoint motion at the final state
   const worm3dof::Model<double>& m = p_.model;
   PlantState& s = state_;
   s.time_s = time_s_;
@@ -453,7 +454,7 @@ void Plant::refresh_state() {
   }
   const Vec3<double> ax{{ax_[0].axis_rad, ax_[1].axis_rad, ax_[2].axis_rad}};
   s.joints_rad = worm3dof::joints_from_control(m, worm3dof::control_from_axis(ax));
-  s.endpoint_m = worm3dof::forward(m, s.joints_rad).p_m;
+  s.endpoint_m = endpoint_m_;
   s.endpoint_m_s = endpoint_m_s_;
   s.contact_force_n = contact_n_;
   s.external_force_n = external_f_;

@@ -8,7 +8,7 @@
 //
 // An object can be placed between the jaws. Closing then stops at its width; the object is
 // held while the jaws rest on it with the servo still closing, and only then does its mass
-// load the arm. Opening past its width releases it, and it is gone.
+// load the arm. Once gripped, opening past its width releases it, and it is gone.
 #pragma once
 
 #include "tendril/port/types.hpp"
@@ -67,6 +67,7 @@ class ServoGripper {
   bool signal_ = false;
   bool powered_ = true;
   bool object_ = false;
+  bool gripped_ = false;  // the jaws have reached the object since it was placed
   double object_width_m_ = 0;
   double object_mass_kg_ = 0;
 };
