@@ -133,7 +133,7 @@ void run(const std::uint8_t* data, std::size_t size) {
       fail("the request differs from the reference", line);
     }
     for (std::size_t k = 0; k < ref->args.size(); ++k) {
-      if (q.arg[k] != static_cast<T>(ref->args[k])) fail("an argument differs", line);
+      if (!test::same_number(q.arg[k], ref->args[k])) fail("an argument differs", line);
     }
     std::string reply;
     for (std::size_t k = lines; k < sink.lines.size(); ++k) {

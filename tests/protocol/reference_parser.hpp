@@ -8,6 +8,7 @@
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -170,6 +171,17 @@ std::optional<ReferenceRequest> reference_parse(const std::string& raw) {
       return r;
   }
   return std::nullopt;
+}
+
+// True if the parser's value equals the reference's within one unit in the last place of T
+// (number.hpp rounds twice on long inputs, strtod once).
+template <typename T>
+bool same_number(T got, double want) {
+  const T w = static_cast<T>(want);
+  const T d = got > w ? got - w : w - got;
+  const T mag = w < 0 ? -w : w;
+  return d <= mag * std::numeric_limits<T>::epsilon() ||
+         d <= std::numeric_limits<T>::denorm_min();
 }
 
 // True for the verbs the session answers itself (the rest go to the controller's handle()).

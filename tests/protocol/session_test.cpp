@@ -331,7 +331,8 @@ TYPED_TEST(ProtocolSession, RandomStreamOneReplyPerLineAndNoStrayMotion) {
       ASSERT_EQ(q.direction, ref->direction) << line;
       ASSERT_EQ(q.argc, ref->args.size()) << line;
       for (std::size_t i = 0; i < ref->args.size(); ++i) {
-        ASSERT_EQ(q.arg[i], static_cast<T>(ref->args[i])) << line;
+        ASSERT_TRUE(test::same_number(q.arg[i], ref->args[i]))
+            << line << ": " << q.arg[i] << " vs " << ref->args[i];
       }
       ASSERT_EQ(std::string(q.name), ref->name) << line;
     }
