@@ -1,2 +1,3 @@
 # Simulation: the drive-train plant, the virtual arm (controller + plant behind a pty).
 add_subdirectory(plant)
+add_subdirectory(virtual_arm)
