@@ -6,6 +6,7 @@
 #include <signal.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <functional>
@@ -181,12 +182,55 @@ TEST(DeviceServer, RealTimeModeReadsInputBetweenTicks) {
   server.run();
   ASSERT_EQ(dev.fed.size(), 1u);
   EXPECT_EQ(dev.fed[0].second, "hello");
-  EXPECT_GE(dev.fed[0].first, dev.ticks[3]);  // measured time, after tick 3's deadline
+  // Stamped with the time it was read: after tick 3, never after tick 4 however late.
+  EXPECT_GE(dev.fed[0].first, dev.ticks[3]);
+  EXPECT_LE(dev.fed[0].first, dev.ticks[4]);
   // Fed before tick 4, even if the ticks ran late and back to back.
   ASSERT_EQ(dev.log.size(), 11u);
   EXPECT_EQ(dev.log[3], "tick 3");
   EXPECT_EQ(dev.log[4], "feed hello");
   EXPECT_EQ(dev.log[5], "tick 4");
+}
+
+TEST(DeviceServer, ALongTickIsReportedAsAnOverrun) {
+  Recorder dev;
+  dev.on_tick = [](u64 k) {
+    if (k == 5) std::this_thread::sleep_for(3ms);  // tick 6 then starts >= 2 ms late
+  };
+  ScriptStream s;
+  s.peer = false;
+  std::vector<std::pair<u64, u64>> overruns;
+  DeviceServer server(dev, s,
+                      {.tick_hz = 1000, .max_ticks = 20, .on_overrun = [&](u64 k, u64 late_us) {
+                         overruns.emplace_back(k, late_us);
+                       }});
+  server.run();
+  const auto it =
+      std::find_if(overruns.begin(), overruns.end(), [](const auto& o) { return o.first == 6; });
+  ASSERT_NE(it, overruns.end());
+  EXPECT_GE(it->second, 2000u);
+  const DeviceServerStats st = server.stats();
+  EXPECT_EQ(st.overruns, overruns.size());
+  EXPECT_GE(st.max_late_us, 2000u);
+  EXPECT_EQ(st.ticks, 20u);
+}
+
+TEST(DeviceServer, FarBehindItSkipsAheadInsteadOfRacing) {
+  Recorder dev;
+  dev.on_tick = [](u64 k) {
+    if (k == 5) std::this_thread::sleep_for(150ms);  // 150 periods behind, more than 100
+  };
+  ScriptStream s;
+  s.peer = false;
+  DeviceServer server(dev, s, {.tick_hz = 1000, .max_ticks = 10, .max_late_ticks = 100});
+  server.run();
+  ASSERT_EQ(dev.ticks.size(), 10u);
+  EXPECT_EQ(dev.ticks[5], 5000u);
+  // The next tick is the one due when the long one ended: at least 150 ms of device time on.
+  EXPECT_GE(dev.ticks[6], 155000u);
+  const DeviceServerStats st = server.stats();
+  EXPECT_GE(st.skipped_ticks, 149u);
+  EXPECT_EQ(dev.ticks.back(), 9000u + st.skipped_ticks * 1000u);
 }
 
 // Waits (generously) until `done` holds; false if it never did.

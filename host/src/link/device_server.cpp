@@ -3,6 +3,7 @@
 
 #include <time.h>
 
+#include <algorithm>
 #include <cerrno>
 
 #include "tendril/link/link_error.hpp"
@@ -159,7 +160,10 @@ void DeviceServer::run_real_time() {
         const u64 wait = now < deadline ? deadline - now : 0;
         const std::size_t n =
             stream_.read(buf, sizeof buf, Nanoseconds(static_cast<long long>(wait)));
-        if (n > 0) feed(buf, n, (monotonic_ns() - t0) / 1000);
+        // Stamped when read, but never after the tick that follows: the device's clock must
+        // not run backwards between a feed and a tick, however late the loop is.
+        const u64 read_us = (monotonic_ns() - t0) / 1000;
+        if (n > 0) feed(buf, n, std::min(read_us, tick_time_ns(k) / 1000));
       } else if (now < deadline) {
         sleep_until_ns(deadline);  // nobody to listen to; the device still runs
       }

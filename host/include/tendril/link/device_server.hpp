@@ -25,7 +25,9 @@
 
 namespace tendril::link {
 
-// What a DeviceServer runs. Times are microseconds of device time since the server started.
+// What a DeviceServer runs. Times are microseconds since the server started: tick k runs at
+// device time k / rate exactly; bytes are fed with the time they were read, but never later
+// than the tick that follows (in fast mode, that tick's time), so time never runs backwards.
 class Device {
  public:
   virtual ~Device() = default;
