@@ -1,1 +1,2 @@
 add_subdirectory(tendril)
+add_subdirectory(tendril-sim)

@@ -41,3 +41,12 @@ void PlantHal::restart() {
 }
 
 }  // namespace tendril::sim
+
+namespace tendril::sim {
+
+void PlantHal::set_eeprom(std::span<const u8> image) {
+  eeprom_.fill(0xFF);
+  std::copy_n(image.begin(), std::min(image.size(), eeprom_.size()), eeprom_.begin());
+}
+
+}  // namespace tendril::sim

@@ -23,6 +23,7 @@ void VirtualArm::Sink::write(const char* s, usize n) {
 
 VirtualArm::VirtualArm(VirtualArmOptions options)
     : options_(std::move(options)), hal_(options_.plant) {
+  if (!options_.eeprom.empty()) hal_.set_eeprom(options_.eeprom);
   boot();
   if (options_.calibrated) {
     // The calibration posture is where the plant powers up; calibrate once the encoders have

@@ -43,6 +43,9 @@ class PlantHal {
   void restart();
 
   std::span<const u8> eeprom() const { return eeprom_; }
+  // Replaces the EEPROM's contents (e.g. an image saved by an earlier run); a shorter image
+  // leaves the rest erased (0xFF), a longer one is cut at the EEPROM's size.
+  void set_eeprom(std::span<const u8> image);
   void set_eeprom_write_fault(bool failing) { eeprom_write_fault_ = failing; }
   u32 eeprom_writes() const { return eeprom_writes_; }  // store_params calls that succeeded
 

@@ -18,6 +18,7 @@
 #include <functional>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "tendril/controller/worm_controller.hpp"
 #include "tendril/link/device_server.hpp"
@@ -31,6 +32,7 @@ using ArmController = controller::WormController<double, PlantHal>;
 
 struct VirtualArmOptions {
   PlantParams plant = paper_plant_params();
+  std::vector<u8> eeprom;   // stored-parameter image to power up with (empty: erased EEPROM)
   bool calibrated = false;  // start calibrated at the canonical posture (no `calibrate` needed)
   std::size_t max_output = 1 << 20;  // bytes of output held for a reader (older lines dropped)
 };

@@ -1,0 +1,116 @@
+// tendril-sim: the virtual worm-drive arm on a pseudo-terminal, in real time.
+//
+// The controller that runs on the Arduino Mega runs here against the simulated drive train
+// (sim/), behind the same line protocol. tendril-sim prints the pty's path; anything that can
+// open a serial port — `tendril --port PATH`, a terminal program, a script — talks to it as
+// to the board on /dev/ttyACM0. `--link PATH` adds a stable symlink to the pty. Stored
+// parameters live in the simulated EEPROM; `--eeprom FILE` keeps them in a file across runs.
+#include <CLI/CLI.hpp>
+
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <iterator>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "tendril/link/device_server.hpp"
+#include "tendril/link/link_error.hpp"
+#include "tendril/link/pty.hpp"
+#include "tendril/link/signal_stop.hpp"
+#include "tendril/sim/obstacle.hpp"
+#include "tendril/sim/virtual_arm.hpp"
+
+namespace {
+
+using tendril::Vec3;
+
+// "x,y,z,r" in mm → a sphere obstacle.
+tendril::sim::Obstacle parse_sphere(const std::string& text) {
+  std::vector<double> v;
+  std::stringstream ss(text);
+  for (std::string item; std::getline(ss, item, ',');) {
+    std::size_t used = 0;
+    const double x = std::stod(item, &used);
+    if (used != item.size()) throw std::invalid_argument(item);
+    v.push_back(x);
+  }
+  if (v.size() != 4 || !(v[3] > 0)) {
+    throw std::invalid_argument("--obstacle needs X,Y,Z,R in mm with R > 0, got '" + text + "'");
+  }
+  return tendril::sim::sphere(Vec3<double>{{v[0] * 1e-3, v[1] * 1e-3, v[2] * 1e-3}}, v[3] * 1e-3);
+}
+
+std::vector<tendril::u8> read_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return {};
+  return std::vector<tendril::u8>(std::istreambuf_iterator<char>(in), {});
+}
+
+void write_file(const std::string& path, std::span<const tendril::u8> bytes) {
+  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  out.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
+  if (!out) throw std::runtime_error("cannot write the EEPROM image to " + path);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"tendril-sim: the simulated worm-drive arm behind a pseudo-terminal"};
+  std::string link_path, eeprom_path;
+  bool calibrated = false, quiet = false;
+  double payload_kg = 0;
+  unsigned tick_hz = 1000;
+  std::vector<std::string> obstacles;
+  app.add_option("--link", link_path, "also make a symlink to the pty at PATH");
+  app.add_option("--eeprom", eeprom_path,
+                 "keep the stored parameters in FILE (read at start, written at exit)");
+  app.add_flag("--calibrated", calibrated, "start calibrated at the calibration posture");
+  app.add_option("--payload", payload_kg, "payload at the endpoint (kg)")->check(CLI::Range(0.0, 5.0));
+  app.add_option("--obstacle", obstacles, "a rigid sphere X,Y,Z,R (mm) in the workspace; repeatable");
+  app.add_option("--tick-hz", tick_hz, "simulation ticks per second (the controller runs at its loop_hz)")
+      ->check(CLI::Range(100u, 10000u));
+  app.add_flag("-q,--quiet", quiet, "print only the pty's path");
+  CLI11_PARSE(app, argc, argv);
+
+  try {
+    tendril::sim::VirtualArmOptions opt;
+    opt.calibrated = calibrated;
+    if (!eeprom_path.empty()) opt.eeprom = read_file(eeprom_path);
+    std::optional<tendril::sim::VirtualArm> arm;
+    arm.emplace(opt);
+    arm->plant().set_payload_kg(payload_kg);
+    for (const auto& o : obstacles) arm->plant().add_obstacle(parse_sphere(o));
+
+    tendril::link::SignalStop signals;
+    tendril::link::Pty pty(link_path);
+    tendril::link::DeviceServerOptions so;
+    so.tick_hz = tick_hz;
+    so.stop_also = &tendril::link::SignalStop::flag();
+    tendril::link::DeviceServer server(*arm, pty, so);
+    if (quiet) {
+      std::cout << pty.client_path() << std::endl;
+    } else {
+      std::cout << "tendril-sim: simulated worm3dof arm on " << pty.slave_path();
+      if (!link_path.empty()) std::cout << " (link " << pty.link_path() << ")";
+      std::cout << (calibrated ? ", calibrated" : ", not calibrated: send `calibrate` first")
+                << "; Ctrl-C stops" << std::endl;
+    }
+    server.run();
+    if (!eeprom_path.empty()) write_file(eeprom_path, arm->hal().eeprom());
+    const auto st = server.stats();
+    if (!quiet) {
+      std::cerr << "tendril-sim: stopped after " << st.now_us / 1000000.0 << " s, " << st.ticks
+                << " ticks, " << st.overruns << " late" << std::endl;
+    }
+    return 0;
+  } catch (const tendril::link::LinkError& e) {
+    std::cerr << "tendril-sim: error " << e.code() << " " << e.name() << ": " << e.what() << "\n";
+    return 3;
+  } catch (const std::exception& e) {
+    std::cerr << "tendril-sim: error: " << e.what() << "\n";
+    return 1;
+  }
+}
