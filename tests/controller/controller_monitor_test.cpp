@@ -167,7 +167,8 @@ TYPED_TEST(ControllerMonitor, StallWhenADrivenMotorDoesNotTurn) {
 // the tracking phase. Returns the time from contact to alarm (s).
 template <typename T>
 double contact_during_circle(test::Rig<T>& rig, double after_s, std::initializer_list<int> axes) {
-  EXPECT_EQ(rig.send(Verb::Run, {}, static_cast<u8>(protocol::RunShape::CircleXy)).status, Status::Ok);
+  EXPECT_EQ(rig.send(Verb::Run, {}, static_cast<u8>(protocol::RunShape::CircleXy)).status,
+            Status::Ok);
   EXPECT_TRUE(rig.run_until([&] { return rig.ctl.state() == State::Tracking; }, 3));
   rig.run(after_s);
   EXPECT_EQ(rig.ctl.state(), State::Tracking);
@@ -212,7 +213,8 @@ TYPED_TEST(ControllerMonitor, CollisionFromTheMeasuredCurrent) {
 
 TYPED_TEST(ControllerMonitor, CollisionNeverTripsOnTheStoredShapesAtEitherRate) {
   for (double hz : {100.0, 1000.0}) {
-    for (auto shape : {protocol::RunShape::CircleXy, protocol::RunShape::CircleYz, protocol::RunShape::Square}) {
+    for (auto shape :
+         {protocol::RunShape::CircleXy, protocol::RunShape::CircleYz, protocol::RunShape::Square}) {
       test::Rig<TypeParam> rig;
       rig.calibrated();
       ASSERT_EQ(rig.set("loop_hz", hz).status, Status::Ok);
@@ -220,7 +222,8 @@ TYPED_TEST(ControllerMonitor, CollisionNeverTripsOnTheStoredShapesAtEitherRate) 
       double peak = 0;
       ASSERT_TRUE(rig.run_until(
           [&] {
-            for (int i = 0; i < 3; ++i) peak = std::max(peak, std::fabs(double(rig.ctl.collision_residual_v(i))));
+            for (int i = 0; i < 3; ++i)
+              peak = std::max(peak, std::fabs(double(rig.ctl.collision_residual_v(i))));
             return rig.idle() || alarmed(rig);
           },
           10));

@@ -71,7 +71,8 @@ TYPED_TEST(ControllerMotion, TheArmFollowsTheStraightLine) {
           n2 += ab[i] * ab[i];
         }
         t /= n2;
-        const double x = p[0] - (a[0] + t * ab[0]), y = p[1] - (a[1] + t * ab[1]), z = p[2] - (a[2] + t * ab[2]);
+        const double x = p[0] - (a[0] + t * ab[0]), y = p[1] - (a[1] + t * ab[1]),
+                     z = p[2] - (a[2] + t * ab[2]);
         off_line = std::max(off_line, std::sqrt(x * x + y * y + z * z));
         return rig.idle();
       },
@@ -203,8 +204,8 @@ TYPED_TEST(ControllerMotion, StopDeceleratesOnThePathAndClearsTheQueue) {
   EXPECT_EQ(rig.send(Verb::Move, {475, 0, 600}).status, Status::NotAllowed);  // while stopping
   ASSERT_TRUE(rig.run_until([&] { return rig.idle(); }, 2));
   const Vec3<double> p = rig.true_endpoint();
-  EXPECT_GT(p[1], y_at_stop);  // went on a little, braking
-  EXPECT_LT(p[1], 0.2);        // and stopped short of the target
+  EXPECT_GT(p[1], y_at_stop);      // went on a little, braking
+  EXPECT_LT(p[1], 0.2);            // and stopped short of the target
   EXPECT_NEAR(p[0], 0.475, 1e-3);  // on the line
   EXPECT_NEAR(p[2], 0.600, 1e-3);
   EXPECT_EQ(rig.count(protocol::EventKind::MotionComplete), 0);
@@ -241,7 +242,8 @@ TYPED_TEST(ControllerMotion, FeedHoldStopsOnThePathAndResumeFinishesTheMotion) {
   rig.ctl.realtime(protocol::Realtime::Resume, rig.now);
   EXPECT_FALSE(rig.ctl.status().feed_hold);
   EXPECT_EQ(rig.ctl.state(), State::Moving);
-  ASSERT_TRUE(rig.run_until([&] { return rig.count(protocol::EventKind::MotionComplete) == 1; }, 5));
+  ASSERT_TRUE(
+      rig.run_until([&] { return rig.count(protocol::EventKind::MotionComplete) == 1; }, 5));
   EXPECT_LT(dist(rig.true_endpoint(), 0.475, 0.2, 0.600), k_endpoint_tol_m);
   ASSERT_TRUE(rig.run_until([&] { return rig.idle(); }, 5));
   EXPECT_EQ(rig.count(protocol::EventKind::MotionComplete), 2);
@@ -283,8 +285,10 @@ TYPED_TEST(ControllerMotion, ReducedModeCapsTheEndpointSpeedAt250) {
 // The tracking error while the stored circle runs: largest distance between the endpoint
 // target and the plant's endpoint, and the largest axis following error.
 template <typename T>
-void run_circle(test::Rig<T>& rig, double& max_err_m, double& max_axis_err_deg, double& max_residual) {
-  ASSERT_EQ(rig.send(Verb::Run, {}, static_cast<u8>(protocol::RunShape::CircleXy)).status, Status::Ok);
+void run_circle(test::Rig<T>& rig, double& max_err_m, double& max_axis_err_deg,
+                double& max_residual) {
+  ASSERT_EQ(rig.send(Verb::Run, {}, static_cast<u8>(protocol::RunShape::CircleXy)).status,
+            Status::Ok);
   max_err_m = max_axis_err_deg = max_residual = 0;
   bool tracked = false;
   ASSERT_TRUE(rig.run_until(
@@ -295,8 +299,11 @@ void run_circle(test::Rig<T>& rig, double& max_err_m, double& max_axis_err_deg, 
           max_err_m = std::max(max_err_m, dist(rig.true_endpoint(), t[0], t[1], t[2]));
           for (int i = 0; i < 3; ++i) {
             max_axis_err_deg = std::max(
-                max_axis_err_deg, std::fabs(double(rig.ctl.axis_setpoint_rad()[i] - rig.ctl.axis_measured_rad()[i])) * 180 / M_PI);
-            max_residual = std::max(max_residual, std::fabs(double(rig.ctl.collision_residual_v(i))));
+                max_axis_err_deg,
+                std::fabs(double(rig.ctl.axis_setpoint_rad()[i] - rig.ctl.axis_measured_rad()[i])) *
+                    180 / M_PI);
+            max_residual =
+                std::max(max_residual, std::fabs(double(rig.ctl.collision_residual_v(i))));
           }
         }
         return rig.idle() || rig.ctl.state() == State::Alarm;
@@ -361,10 +368,12 @@ TYPED_TEST(ControllerMotion, BothLoopRatesAndBothControllerStructuresReachTheTar
       }
       EXPECT_EQ(rig.ctl.loop_period_us(), static_cast<u32>(1e6 / hz));
       ASSERT_EQ(rig.send(Verb::Move, {450, 100, 550, 150}).status, Status::Ok);
-      ASSERT_TRUE(rig.run_until([&] { return rig.idle(); }, 6)) << hz << " Hz, structure " << structure;
+      ASSERT_TRUE(rig.run_until([&] { return rig.idle(); }, 6))
+          << hz << " Hz, structure " << structure;
       EXPECT_EQ(rig.ctl.status().fault, Status::Ok);
       const double tol = structure == 0 ? k_endpoint_tol_m : 3e-3;
-      EXPECT_LT(dist(rig.true_endpoint(), 0.450, 0.100, 0.550), tol) << hz << " Hz, structure " << structure;
+      EXPECT_LT(dist(rig.true_endpoint(), 0.450, 0.100, 0.550), tol)
+          << hz << " Hz, structure " << structure;
     }
   }
 }
@@ -388,7 +397,8 @@ TYPED_TEST(ControllerMotion, TheClockWrapsWithoutAGlitch) {
   ASSERT_TRUE(rig.run_until(
       [&] {
         for (int i = 0; i < 3; ++i)
-          max_axis_err = std::max(max_axis_err, std::fabs(double(rig.ctl.axis_setpoint_rad()[i] - rig.ctl.axis_measured_rad()[i])));
+          max_axis_err = std::max(max_axis_err, std::fabs(double(rig.ctl.axis_setpoint_rad()[i] -
+                                                                 rig.ctl.axis_measured_rad()[i])));
         return rig.idle();
       },
       5));

@@ -64,7 +64,8 @@ TYPED_TEST(ControllerState, UncalibratedRefusesMotionButAllowsJogCalibrateParame
 
 TYPED_TEST(ControllerState, CalibrationResetsTheEncodersAtTheCanonicalPosture) {
   test::Rig<TypeParam> rig;
-  rig.hal.axis[0].theta = 0.3;  // the arm is not where the counts say (power-up counts are arbitrary)
+  rig.hal.axis[0].theta =
+      0.3;  // the arm is not where the counts say (power-up counts are arbitrary)
   rig.calibrated();
   const auto s = rig.ctl.status();
   EXPECT_TRUE(s.calibrated);
@@ -82,7 +83,8 @@ TYPED_TEST(ControllerState, JogTurnsOneMotorEachWayAtItsDuty) {
   rig.calibrated();
   for (u8 m = 1; m <= 3; ++m) {
     for (i8 dir : {i8(+1), i8(-1)}) {
-      const double before[3] = {rig.hal.axis[0].theta, rig.hal.axis[1].theta, rig.hal.axis[2].theta};
+      const double before[3] = {rig.hal.axis[0].theta, rig.hal.axis[1].theta,
+                                rig.hal.axis[2].theta};
       ASSERT_EQ(rig.send(Verb::Jog, {30}, m, dir).status, Status::Ok);
       EXPECT_EQ(rig.ctl.state(), State::Jogging);
       rig.run(0.3);
@@ -93,7 +95,8 @@ TYPED_TEST(ControllerState, JogTurnsOneMotorEachWayAtItsDuty) {
           EXPECT_GT(moved * dir, 0.08) << "motor " << int(m) << " dir " << int(dir);
           EXPECT_LT(moved * dir, 0.16);
         } else {
-          EXPECT_LT(std::fabs(moved), 1e-4) << "motor " << i + 1 << " moved while jogging " << int(m);
+          EXPECT_LT(std::fabs(moved), 1e-4)
+              << "motor " << i + 1 << " moved while jogging " << int(m);
         }
       }
       ASSERT_EQ(rig.send(Verb::Jog, {}, m, 0).status, Status::Ok);

@@ -64,11 +64,13 @@ struct FakeHal {
   std::vector<std::uint8_t> store;  // empty: nothing stored yet
   bool store_fails = false;
   control::HBridgeParams<double> bridge = control::l298n_worm_arm_params<double>();
-  double counts_per_rad = worm3dof::counts_per_axis_rev(worm3dof::default_model<double>()) / (2 * M_PI);
+  double counts_per_rad =
+      worm3dof::counts_per_axis_rev(worm3dof::default_model<double>()) / (2 * M_PI);
 
   void read_encoders(i32 (&c)[3]) {
     for (int i = 0; i < 3; ++i) {
-      c[i] = count_offset[i] + static_cast<i32>(std::lround(axis[i].theta * counts_per_rad)) + glitch[i];
+      c[i] = count_offset[i] + static_cast<i32>(std::lround(axis[i].theta * counts_per_rad)) +
+             glitch[i];
     }
   }
   double volts(int i) const { return enabled ? control::motor_voltage(bridge, cmd[i]) : 0.0; }
@@ -114,7 +116,7 @@ struct Rig {
   FakeHal hal;
   WormController<T, FakeHal> ctl{hal};
   std::uint32_t now = 0;
-  bool host_alive = true;   // send '?' every 100 ms
+  bool host_alive = true;  // send '?' every 100 ms
   std::uint32_t last_poll = 0;
   std::vector<protocol::Event<T>> events;
 
@@ -160,8 +162,8 @@ struct Rig {
     return pred();
   }
 
-  protocol::Reply<T> send(protocol::Verb v, std::initializer_list<double> args = {}, u8 selector = 0,
-                          i8 direction = 0, const char* name = "") {
+  protocol::Reply<T> send(protocol::Verb v, std::initializer_list<double> args = {},
+                          u8 selector = 0, i8 direction = 0, const char* name = "") {
     protocol::Request<T> r{};
     r.verb = v;
     r.selector = selector;
@@ -197,7 +199,8 @@ struct Rig {
   Vec3<double> true_endpoint() const {
     const auto m = worm3dof::default_model<double>();
     const Vec3<double> a{{hal.axis[0].theta, hal.axis[1].theta, hal.axis[2].theta}};
-    return worm3dof::forward(m, worm3dof::joints_from_control(m, worm3dof::control_from_axis(a))).p_m;
+    return worm3dof::forward(m, worm3dof::joints_from_control(m, worm3dof::control_from_axis(a)))
+        .p_m;
   }
 };
 

@@ -123,7 +123,8 @@ inline Fault<T> check_cartesian(const worm3dof::Model<T>& soft,
   if (c.status == Status::Infeasible) {
     worm3dof::IkOptions<T> opt = worm3dof::default_ik_options<T>();
     for (T t = c.time_s; t < tr.duration() + step; t += step) {
-      const worm3dof::IkResult<T> ik = worm3dof::inverse(soft, tr.position(math::min(t, tr.duration())), opt);
+      const worm3dof::IkResult<T> ik =
+          worm3dof::inverse(soft, tr.position(math::min(t, tr.duration())), opt);
       if (ik.status != Status::Ok) return ik_fault(ik, ik.status);
       opt.theta1_on_axis_rad = ik.q[0];
     }
@@ -185,13 +186,14 @@ inline Fault<T> plan_joint_move(const worm3dof::Model<T>& m, const worm3dof::Joi
 // anything moves) with the first limit it would break.
 template <typename T>
 inline Fault<T> check_entry(const worm3dof::Model<T>& m, const worm3dof::Model<T>& soft,
-                            const MotionEntry<T>& e, const Pose<T>& from,
-                            const PlanLimits<T>& lim, Pose<T>& end) {
+                            const MotionEntry<T>& e, const Pose<T>& from, const PlanLimits<T>& lim,
+                            Pose<T>& end) {
   motion::CartesianTrajectory<T, k_path_capacity> tr;
   switch (e.kind) {
     case MotionKind::Line: {
       if (plan_line(from.p_m, e.target, e.speed, lim, tr) != Status::Ok) {
-        return make_fault(Status::InvalidArgument, 4, e.speed * static_cast<T>(1000), static_cast<T>(0));
+        return make_fault(Status::InvalidArgument, 4, e.speed * static_cast<T>(1000),
+                          static_cast<T>(0));
       }
       const Fault<T> f = check_cartesian(soft, tr, lim);
       if (f.raised()) return f;
@@ -205,8 +207,8 @@ inline Fault<T> check_entry(const worm3dof::Model<T>& m, const worm3dof::Model<T
       const worm3dof::LimitViolation<T> v = worm3dof::check_limits(soft, q1);
       if (v.violated) {
         const T bound = v.value_rad < v.min_rad ? v.min_rad : v.max_rad;
-        return make_fault(Status::JointLimit, static_cast<i8>(v.joint), math::rad_to_deg(v.value_rad),
-                          math::rad_to_deg(bound));
+        return make_fault(Status::JointLimit, static_cast<i8>(v.joint),
+                          math::rad_to_deg(v.value_rad), math::rad_to_deg(bound));
       }
       motion::Trajectory<T, 3> jt;
       T peak = 0;
@@ -222,13 +224,15 @@ inline Fault<T> check_entry(const worm3dof::Model<T>& m, const worm3dof::Model<T
       }
       const Vec3<T> start = path.start();
       if (plan_line(from.p_m, start, e.speed, lim, tr) != Status::Ok) {
-        return make_fault(Status::InvalidArgument, 0, e.speed * static_cast<T>(1000), static_cast<T>(0));
+        return make_fault(Status::InvalidArgument, 0, e.speed * static_cast<T>(1000),
+                          static_cast<T>(0));
       }
       Fault<T> f = check_cartesian(soft, tr, lim);
       if (f.raised()) return f;
       const T speed = math::min(stored_path_speed_m_s<T>(), lim.endpoint_speed);
       if (plan_stored(e.shape, speed, lim.path_accel, lim.path_jerk, tr) != Status::Ok) {
-        return make_fault(Status::InvalidArgument, 0, speed * static_cast<T>(1000), static_cast<T>(0));
+        return make_fault(Status::InvalidArgument, 0, speed * static_cast<T>(1000),
+                          static_cast<T>(0));
       }
       f = check_cartesian(soft, tr, lim);
       if (f.raised()) return f;
@@ -268,7 +272,8 @@ class FeedScale {
     if (t_ < dur_) {
       t_ += dt_s;
       const T u = math::min(t_ / dur_, static_cast<T>(1));
-      const T w = u * u * u * (static_cast<T>(10) + u * (static_cast<T>(-15) + u * static_cast<T>(6)));
+      const T w =
+          u * u * u * (static_cast<T>(10) + u * (static_cast<T>(-15) + u * static_cast<T>(6)));
       s_ = from_ + (to_ - from_) * w;
       if (!(t_ < dur_)) s_ = to_;
     }
@@ -321,7 +326,9 @@ class ActiveMotion {
 
   Phase phase() const { return phase_; }
   bool active() const { return phase_ != Phase::None; }
-  bool cartesian() const { return phase_ == Phase::Line || phase_ == Phase::Approach || phase_ == Phase::Shape; }
+  bool cartesian() const {
+    return phase_ == Phase::Line || phase_ == Phase::Approach || phase_ == Phase::Shape;
+  }
   bool tracking() const { return phase_ == Phase::Shape; }
   T duration() const { return phase_ == Phase::Joints ? u_.joints.duration : u_.cart.duration(); }
   T peak_endpoint_m_s() const { return peak_m_s_; }
@@ -336,7 +343,8 @@ class ActiveMotion {
       case MotionKind::Line: {
         const T speed = math::min(e.speed, lim.endpoint_speed);
         u_.cart = motion::CartesianTrajectory<T, k_path_capacity>();
-        if (plan_line(from.p_m, e.target, speed, lim, u_.cart) != Status::Ok) return Status::InvalidArgument;
+        if (plan_line(from.p_m, e.target, speed, lim, u_.cart) != Status::Ok)
+          return Status::InvalidArgument;
         peak_m_s_ = speed;
         phase_ = Phase::Line;
         return Status::Ok;
@@ -344,9 +352,9 @@ class ActiveMotion {
       case MotionKind::Joints: {
         const worm3dof::Joints<T> q1 = worm3dof::complete(m, e.target[0], e.target[1], e.target[2]);
         u_.joints = motion::Trajectory<T, 3>();
-        const Fault<T> f = plan_joint_move(m, from.q, q1, e.speed, lim,
-                                           static_cast<const worm3dof::Model<T>*>(nullptr), u_.joints,
-                                           peak_m_s_);
+        const Fault<T> f =
+            plan_joint_move(m, from.q, q1, e.speed, lim,
+                            static_cast<const worm3dof::Model<T>*>(nullptr), u_.joints, peak_m_s_);
         if (f.raised()) return f.status;
         phase_ = Phase::Joints;
         return Status::Ok;
@@ -359,7 +367,8 @@ class ActiveMotion {
         if (norm(start - from.p_m) > static_cast<T>(1e-4)) {  // farther than 0.1 mm: approach
           const T speed = math::min(e.speed, lim.endpoint_speed);
           u_.cart = motion::CartesianTrajectory<T, k_path_capacity>();
-          if (plan_line(from.p_m, start, speed, lim, u_.cart) != Status::Ok) return Status::InvalidArgument;
+          if (plan_line(from.p_m, start, speed, lim, u_.cart) != Status::Ok)
+            return Status::InvalidArgument;
           peak_m_s_ = speed;
           phase_ = Phase::Approach;
           return Status::Ok;

@@ -187,12 +187,12 @@ class StallMonitor {
 
 template <typename T>
 struct CollisionParams {
-  T threshold_v;    // |filtered residual| above this trips (V)
-  T filter_s;       // first-order low-pass of the residual (s)
-  T k_emf_v_s;      // back-EMF constant at the axis (V s/rad): supply / unloaded axis speed
-  T tau_s;          // motor mechanical time constant (s): effort for the planned acceleration
-  bool use_current; // effort from the measured current instead of voltage and speed
-  T r_ohm;          // winding resistance, for use_current
+  T threshold_v;     // |filtered residual| above this trips (V)
+  T filter_s;        // first-order low-pass of the residual (s)
+  T k_emf_v_s;       // back-EMF constant at the axis (V s/rad): supply / unloaded axis speed
+  T tau_s;           // motor mechanical time constant (s): effort for the planned acceleration
+  bool use_current;  // effort from the measured current instead of voltage and speed
+  T r_ohm;           // winding resistance, for use_current
 };
 
 // Collision (section 9.5 of the paper: compare the motor effort with what the task predicts).
@@ -215,8 +215,8 @@ class CollisionMonitor {
   // One cycle of dt_s: v the applied motor voltages (V), axes the measured angles (rad),
   // alpha the planned axis accelerations (rad/s^2), ma the measured currents (mA, magnitude).
   // Detail: the motor, the filtered residual and the threshold (V).
-  Fault<T> update(const Vec3<T>& v, const Vec3<T>& axes, const Vec3<T>& alpha,
-                  const i16 (&ma)[3], const CollisionParams<T>& p, T dt_s) {
+  Fault<T> update(const Vec3<T>& v, const Vec3<T>& axes, const Vec3<T>& alpha, const i16 (&ma)[3],
+                  const CollisionParams<T>& p, T dt_s) {
     Fault<T> f = no_fault<T>();
     if (!(dt_s > 0)) return f;
     if (!have_) reset(axes);

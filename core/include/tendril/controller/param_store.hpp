@@ -34,7 +34,8 @@ inline u16 crc16_ccitt(const u8* data, usize n, u16 crc = 0xFFFF) {
   for (usize i = 0; i < n; ++i) {
     crc = static_cast<u16>(crc ^ (static_cast<u16>(data[i]) << 8));
     for (int b = 0; b < 8; ++b) {
-      crc = (crc & 0x8000) != 0 ? static_cast<u16>((crc << 1) ^ 0x1021) : static_cast<u16>(crc << 1);
+      crc =
+          (crc & 0x8000) != 0 ? static_cast<u16>((crc << 1) ^ 0x1021) : static_cast<u16>(crc << 1);
     }
   }
   return crc;

@@ -25,32 +25,54 @@ namespace controller {
 // The parameters, in table order, which is also the order of the stored image: any change of
 // the order or the count needs a new k_param_version (param_store.hpp).
 enum class ParamId : u8 {
-  Pid1Kp = 0, Pid1Ki, Pid1Kd, Pid1Kff, Pid1LimitV,
-  Pid2Kp, Pid2Ki, Pid2Kd, Pid2Kff, Pid2LimitV,
-  Pid3Kp, Pid3Ki, Pid3Kd, Pid3Kff, Pid3LimitV,
-  PidTfMs,          // derivative filter time constant
-  Structure,        // 0: Tendril PID + feed-forward, 1: the paper's PD (section 7.9)
-  LoopHz,           // control-loop rate
-  J1MinDeg, J1MaxDeg, J2MinDeg, J2MaxDeg, J3MinDeg, J3MaxDeg,  // joint soft limits
+  Pid1Kp = 0,
+  Pid1Ki,
+  Pid1Kd,
+  Pid1Kff,
+  Pid1LimitV,
+  Pid2Kp,
+  Pid2Ki,
+  Pid2Kd,
+  Pid2Kff,
+  Pid2LimitV,
+  Pid3Kp,
+  Pid3Ki,
+  Pid3Kd,
+  Pid3Kff,
+  Pid3LimitV,
+  PidTfMs,    // derivative filter time constant
+  Structure,  // 0: Tendril PID + feed-forward, 1: the paper's PD (section 7.9)
+  LoopHz,     // control-loop rate
+  J1MinDeg,
+  J1MaxDeg,
+  J2MinDeg,
+  J2MaxDeg,
+  J3MinDeg,
+  J3MaxDeg,         // joint soft limits
   SoftMarginDeg,    // how far a measured joint may pass its soft limit before the alarm
   SpeedMmS,         // default endpoint speed of `move`
   MaxSpeedMmS,      // endpoint speed limit (moves are capped at it; the monitor enforces it)
   ReducedSpeedMmS,  // endpoint speed limit in reduced-speed mode
   JointSpeedDegS,   // default drive-axis speed of `joints`
-  PathAccelMmS2, PathJerkMmS3, AxisAccelDegS2, AxisJerkDegS3,
-  FollowErrDeg,     // following-error limit per drive axis
-  InPositionDeg,    // a motion is complete when every axis is this close to its target
-  SettleMs,         // ... or this long after its trajectory ended, whichever comes first
-  SpeedTolPct,      // speed monitor tolerance over the speed limits
-  StallDutyPct, StallMs,
-  CollisionV,       // collision residual threshold
-  CollisionMs,      // collision residual filter time constant
-  CurrentSense,     // 0: effort from voltage and speed, 1: from the measured current
-  MotorROhm,        // motor winding resistance (for the current-based residual)
-  MotorTauMs,       // motor mechanical time constant (the inertia part of the prediction)
-  LinkTimeoutMs,    // link watchdog; 0 = off
-  GripperOpenUs, GripperCloseUs,
-  JogDutyPct,       // default jog duty
+  PathAccelMmS2,
+  PathJerkMmS3,
+  AxisAccelDegS2,
+  AxisJerkDegS3,
+  FollowErrDeg,   // following-error limit per drive axis
+  InPositionDeg,  // a motion is complete when every axis is this close to its target
+  SettleMs,       // ... or this long after its trajectory ended, whichever comes first
+  SpeedTolPct,    // speed monitor tolerance over the speed limits
+  StallDutyPct,
+  StallMs,
+  CollisionV,     // collision residual threshold
+  CollisionMs,    // collision residual filter time constant
+  CurrentSense,   // 0: effort from voltage and speed, 1: from the measured current
+  MotorROhm,      // motor winding resistance (for the current-based residual)
+  MotorTauMs,     // motor mechanical time constant (the inertia part of the prediction)
+  LinkTimeoutMs,  // link watchdog; 0 = off
+  GripperOpenUs,
+  GripperCloseUs,
+  JogDutyPct,  // default jog duty
   Count
 };
 

@@ -65,7 +65,10 @@ template <typename T, typename Hal>
 class WormController {
  public:
   explicit WormController(Hal& hal, const worm3dof::Model<T>& model = worm3dof::default_model<T>())
-      : hal_(hal), model_(model), soft_(model), params_(default_params(model)),
+      : hal_(hal),
+        model_(model),
+        soft_(model),
+        params_(default_params(model)),
         paper_{control::PaperPid<T>(0, 0, 0), control::PaperPid<T>(0, 0, 0),
                control::PaperPid<T>(0, 0, 0)} {
     apply_params();
@@ -98,7 +101,8 @@ class WormController {
       boot = make_fault(Status::ParamsVersion, 0, static_cast<T>(r.stored_version),
                         static_cast<T>(k_param_version));
     } else if (r.outcome == LoadOutcome::Corrupt) {
-      boot = make_fault(Status::ParamsCorrupt, 0, static_cast<T>(r.index), static_cast<T>(k_param_count));
+      boot = make_fault(Status::ParamsCorrupt, 0, static_cast<T>(r.index),
+                        static_cast<T>(k_param_count));
     }
     push_event(protocol::EventKind::Boot, boot);
     if (boot.raised()) raise(boot);
@@ -127,7 +131,8 @@ class WormController {
   protocol::ParamInfo<T> param(usize i) const {
     const ParamId id = static_cast<ParamId>(i < k_param_count ? i : 0);
     const ParamBounds<T> b = param_bounds(id, model_);
-    return protocol::ParamInfo<T>{param_desc(id).name, param_desc(id).unit, params_[id], b.min, b.max};
+    return protocol::ParamInfo<T>{param_desc(id).name, param_desc(id).unit, params_[id], b.min,
+                                  b.max};
   }
   bool find_param(const char* name, protocol::ParamInfo<T>& out) const {
     ParamId id;
@@ -186,7 +191,8 @@ class WormController {
                              false};
       pid_[i].set_gains(g);
     }
-    structure_ = p[ParamId::Structure] > static_cast<T>(0.5) ? Structure::PaperPd : Structure::TendrilPid;
+    structure_ =
+        p[ParamId::Structure] > static_cast<T>(0.5) ? Structure::PaperPd : Structure::TendrilPid;
     const T hz = p[ParamId::LoopHz];
     period_us_ = static_cast<u32>(static_cast<T>(1000000) / hz + static_cast<T>(0.5));
     for (usize j = 0; j < 3; ++j) {
@@ -316,7 +322,8 @@ class WormController {
     const bool was_driven = driven_state();
     const Status s = motion_.start(model_, e, Pose<T>{p_set_, q_set_}, plan_limits());
     if (s != Status::Ok) {
-      push_event(protocol::EventKind::MotionComplete, make_fault(s, 0, static_cast<T>(0), static_cast<T>(0)));
+      push_event(protocol::EventKind::MotionComplete,
+                 make_fault(s, 0, static_cast<T>(0), static_cast<T>(0)));
       go_idle();
       return;
     }
@@ -334,7 +341,9 @@ class WormController {
     state_ = motion_.tracking() ? protocol::State::Tracking : protocol::State::Moving;
   }
 
-  T tau_s() const { return static_cast<T>(tau_us_) * static_cast<T>(1e-6) + tau_frac_us_ * static_cast<T>(1e-6); }
+  T tau_s() const {
+    return static_cast<T>(tau_us_) * static_cast<T>(1e-6) + tau_frac_us_ * static_cast<T>(1e-6);
+  }
 
   // The running motion's nominal (s = 1) axis rates and endpoint speed at its present time.
   void nominal_rates(Vec3<T>& axis_rate, T& path_speed) {
@@ -347,7 +356,8 @@ class WormController {
     const T h = static_cast<T>(0.002);
     const Vec3<T> p0 = motion_.position(tau), p1 = motion_.position(tau + h);
     path_speed = norm(p1 - p0) / h;
-    const worm3dof::IkResult<T> a = worm3dof::inverse(model_, p0), b = worm3dof::inverse(model_, p1);
+    const worm3dof::IkResult<T> a = worm3dof::inverse(model_, p0),
+                                b = worm3dof::inverse(model_, p1);
     if (a.status == Status::Ok && b.status == Status::Ok) {
       axis_rate = (static_cast<T>(1) / h) *
                   (control::worm_axis_targets(b.q) - control::worm_axis_targets(a.q));
@@ -488,5 +498,5 @@ class WormController {
 }  // namespace controller
 }  // namespace tendril
 
-#include "tendril/controller/worm_controller_cycle.hpp"
 #include "tendril/controller/worm_controller_commands.hpp"
+#include "tendril/controller/worm_controller_cycle.hpp"

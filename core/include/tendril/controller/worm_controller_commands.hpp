@@ -38,7 +38,8 @@ typename WormController<T, Hal>::Reply WormController<T, Hal>::queue_motion(
   } else {
     if (r.argc < 3) return refuse(Status::InvalidArgument, static_cast<i8>(r.argc + 1), 0, 0);
     for (usize i = 0; i < 3; ++i) {
-      if (!math::isfinite(r.arg[i])) return refuse(Status::InvalidArgument, static_cast<i8>(i + 1), r.arg[i], 0);
+      if (!math::isfinite(r.arg[i]))
+        return refuse(Status::InvalidArgument, static_cast<i8>(i + 1), r.arg[i], 0);
     }
     const bool line = r.verb == protocol::Verb::Move;
     T speed = r.argc >= 4 ? r.arg[3] : params_[line ? ParamId::SpeedMmS : ParamId::JointSpeedDegS];
@@ -54,7 +55,8 @@ typename WormController<T, Hal>::Reply WormController<T, Hal>::queue_motion(
     }
   }
   if (queue_.full()) {
-    return refuse(Status::QueueFull, 0, static_cast<T>(k_queue_capacity), static_cast<T>(k_queue_capacity));
+    return refuse(Status::QueueFull, 0, static_cast<T>(k_queue_capacity),
+                  static_cast<T>(k_queue_capacity));
   }
   Pose<T> end;
   const Fault<T> f = check_entry(model_, soft_, e, plan_end_, plan_limits(), end);
@@ -78,7 +80,8 @@ typename WormController<T, Hal>::Reply WormController<T, Hal>::handle(const prot
                                                                       u32 now_us) {
   link_.feed(now_us);
   const bool alarm = state_ == protocol::State::Alarm;
-  const Reply latched = refuse(Status::AlarmLatched, 0, static_cast<T>(status_code(fault_.status)), 0);
+  const Reply latched =
+      refuse(Status::AlarmLatched, 0, static_cast<T>(status_code(fault_.status)), 0);
   switch (r.verb) {
     case protocol::Verb::Help:
     case protocol::Verb::Info:
@@ -130,7 +133,8 @@ typename WormController<T, Hal>::Reply WormController<T, Hal>::handle(const prot
       const usize m = static_cast<usize>(r.selector - 1);
       if (r.direction == 0) {
         jog_dir_[m] = 0;
-        if (state_ == protocol::State::Jogging && jog_dir_[0] == 0 && jog_dir_[1] == 0 && jog_dir_[2] == 0) {
+        if (state_ == protocol::State::Jogging && jog_dir_[0] == 0 && jog_dir_[1] == 0 &&
+            jog_dir_[2] == 0) {
           end_jog();
         }
         return ok();
@@ -145,7 +149,8 @@ typename WormController<T, Hal>::Reply WormController<T, Hal>::handle(const prot
         for (usize j = 0; j < 4; ++j) {
           const worm3dof::Range<T> rg = worm3dof::joint_range(soft_, j);
           const T out = q_meas_[j] < rg.min ? rg.min - q_meas_[j] : q_meas_[j] - rg.max;
-          jog_excess_[j] = math::max(out + deg(static_cast<T>(0.2)), deg(params_[ParamId::SoftMarginDeg]));
+          jog_excess_[j] =
+              math::max(out + deg(static_cast<T>(0.2)), deg(params_[ParamId::SoftMarginDeg]));
         }
         state_ = protocol::State::Jogging;
       }
@@ -166,8 +171,10 @@ typename WormController<T, Hal>::Reply WormController<T, Hal>::handle(const prot
         return refuse(Status::NotAllowed, 0, static_cast<T>(static_cast<u8>(state_)), 0);
       }
       if (!queue_.empty()) return refuse(Status::NotAllowed, 0, static_cast<T>(queue_.size()), 0);
-      if (r.selector > 2) return refuse(Status::InvalidArgument, 0, static_cast<T>(r.selector), static_cast<T>(2));
-      if (r.argc < 1 || !math::isfinite(r.arg[0])) return refuse(Status::InvalidArgument, 1, r.argc >= 1 ? r.arg[0] : 0, 0);
+      if (r.selector > 2)
+        return refuse(Status::InvalidArgument, 0, static_cast<T>(r.selector), static_cast<T>(2));
+      if (r.argc < 1 || !math::isfinite(r.arg[0]))
+        return refuse(Status::InvalidArgument, 1, r.argc >= 1 ? r.arg[0] : 0, 0);
       if (!point_mode_) pm_.reset(p_set_);
       const worm3dof::IkResult<T> ik =
           worm3dof::point_mode_step(soft_, pm_, r.selector, r.arg[0] / static_cast<T>(1000));
@@ -268,7 +275,8 @@ void WormController<T, Hal>::realtime(protocol::Realtime b, u32 now_us) {
 }
 
 template <typename T, typename Hal>
-typename WormController<T, Hal>::Reply WormController<T, Hal>::set_param(const protocol::Request<T>& r) {
+typename WormController<T, Hal>::Reply WormController<T, Hal>::set_param(
+    const protocol::Request<T>& r) {
   ParamId id;
   if (!find_param_id(r.name, id)) return refuse(Status::UnknownParameter);
   if (r.argc < 1) return refuse(Status::InvalidArgument);

@@ -43,15 +43,18 @@ void WormController<T, Hal>::step(u32 now_us) {
   fk_accum_us_ += dt_us;
   if (fk_accum_us_ >= k_fk_period_us) {
     p_meas_ = worm3dof::forward(model_, q_meas_).p_m;
-    if (motion_.phase() == ActiveMotion<T>::Phase::Joints) p_set_ = worm3dof::forward(model_, q_set_).p_m;
+    if (motion_.phase() == ActiveMotion<T>::Phase::Joints)
+      p_set_ = worm3dof::forward(model_, q_set_).p_m;
     // At rest with the motors off the worm gears hold the arm where it is (a motor may coast a
     // little after its last drive): that is where the next motion starts.
     if (calibrated_ && state_ == protocol::State::Idle) hold_at(Pose<T>{p_meas_, q_meas_});
     if (calibrated_ && driven_state()) {
-      const T cap = reduce_ramp_ ? params_[ParamId::MaxSpeedMmS] / static_cast<T>(1000) : endpoint_cap_m_s();
-      const Fault<T> f = speed_.update(p_meas_, a_meas_, static_cast<T>(fk_accum_us_) * static_cast<T>(1e-6), cap,
-                                       worm3dof::max_axis_speed_rad_s(model_),
-                                       params_[ParamId::SpeedTolPct] / static_cast<T>(100));
+      const T cap =
+          reduce_ramp_ ? params_[ParamId::MaxSpeedMmS] / static_cast<T>(1000) : endpoint_cap_m_s();
+      const Fault<T> f =
+          speed_.update(p_meas_, a_meas_, static_cast<T>(fk_accum_us_) * static_cast<T>(1e-6), cap,
+                        worm3dof::max_axis_speed_rad_s(model_),
+                        params_[ParamId::SpeedTolPct] / static_cast<T>(100));
       if (f.raised()) raise(f);
     } else {
       speed_.reset();
@@ -65,9 +68,9 @@ void WormController<T, Hal>::step(u32 now_us) {
 
   const u32 timeout_us = static_cast<u32>(params_[ParamId::LinkTimeoutMs]) * 1000u;
   if (timeout_us > 0 && moving_state() && !stopping_ && link_.silence_us(now_us) > timeout_us) {
-    const Fault<T> f = make_fault(Status::LinkTimeout, 0,
-                                  static_cast<T>(link_.silence_us(now_us) / 1000u),
-                                  params_[ParamId::LinkTimeoutMs]);
+    const Fault<T> f =
+        make_fault(Status::LinkTimeout, 0, static_cast<T>(link_.silence_us(now_us) / 1000u),
+                   params_[ParamId::LinkTimeoutMs]);
     if (state_ == protocol::State::Jogging) {
       raise(f);
       return;
@@ -99,12 +102,13 @@ void WormController<T, Hal>::jog_cycle(u32 dt_us) {
   const control::WormBridgeCommands c = control::worm_bridge_commands(bridges_, v);
   T duty[3];
   for (usize i = 0; i < 3; ++i) {
-    duty[i] = c.channel[i].command.brake ? static_cast<T>(0)
-                                         : static_cast<T>(c.channel[i].command.duty) /
-                                               static_cast<T>(bridges_[i].pwm_top);
+    duty[i] = c.channel[i].command.brake
+                  ? static_cast<T>(0)
+                  : static_cast<T>(c.channel[i].command.duty) / static_cast<T>(bridges_[i].pwm_top);
   }
-  Fault<T> f = stall_.update(duty, raw_, dt_us, params_[ParamId::StallDutyPct] / static_cast<T>(100),
-                             static_cast<u32>(params_[ParamId::StallMs]) * 1000u);
+  Fault<T> f =
+      stall_.update(duty, raw_, dt_us, params_[ParamId::StallDutyPct] / static_cast<T>(100),
+                    static_cast<u32>(params_[ParamId::StallMs]) * 1000u);
   // A jog may bring a joint back inside its range; only going further out than the margin,
   // or 0.2 deg further than where the jog started if that was already outside, trips.
   for (usize j = 0; j < 4 && !f.raised() && calibrated_; ++j) {
@@ -119,7 +123,8 @@ void WormController<T, Hal>::jog_cycle(u32 dt_us) {
     raise(f);
     return;
   }
-  for (usize i = 0; i < 3; ++i) volts_[i] = control::motor_voltage(bridges_[i], c.channel[i].command);
+  for (usize i = 0; i < 3; ++i)
+    volts_[i] = control::motor_voltage(bridges_[i], c.channel[i].command);
   const control::HBridgeCommand cmd[3] = {c.channel[0].command, c.channel[1].command,
                                           c.channel[2].command};
   hal_.write_bridges(cmd);
@@ -180,7 +185,8 @@ void WormController<T, Hal>::position_cycle(u32 dt_us, T dt) {
   for (usize i = 0; i < 3; ++i) {
     if (structure_ == Structure::TendrilPid) {
       const T kff = pid_[i].gains().kff;
-      const T c = kff > 0 ? collision_params_.k_emf_v_s * collision_params_.tau_s / kff : static_cast<T>(0);
+      const T c =
+          kff > 0 ? collision_params_.k_emf_v_s * collision_params_.tau_s / kff : static_cast<T>(0);
       u[i] = pid_[i].step(a_set_[i], a_meas_[i], dt, v[i] + c * alpha_set_[i]);
     } else {
       const T lim = params_.v[i * 5 + 4];
@@ -192,15 +198,16 @@ void WormController<T, Hal>::position_cycle(u32 dt_us, T dt) {
   T duty[3];
   for (usize i = 0; i < 3; ++i) {
     applied[i] = control::motor_voltage(bridges_[i], c.channel[i].command);
-    duty[i] = c.channel[i].command.brake ? static_cast<T>(0)
-                                         : static_cast<T>(c.channel[i].command.duty) /
-                                               static_cast<T>(bridges_[i].pwm_top);
+    duty[i] = c.channel[i].command.brake
+                  ? static_cast<T>(0)
+                  : static_cast<T>(c.channel[i].command.duty) / static_cast<T>(bridges_[i].pwm_top);
   }
 
   Fault<T> f = check_following_error(a_set_, a_meas_, deg(params_[ParamId::FollowErrDeg]));
   if (!f.raised()) f = check_soft_limits(soft_, q_meas_, deg(params_[ParamId::SoftMarginDeg]));
-  const Fault<T> stall = stall_.update(duty, raw_, dt_us, params_[ParamId::StallDutyPct] / static_cast<T>(100),
-                                       static_cast<u32>(params_[ParamId::StallMs]) * 1000u);
+  const Fault<T> stall =
+      stall_.update(duty, raw_, dt_us, params_[ParamId::StallDutyPct] / static_cast<T>(100),
+                    static_cast<u32>(params_[ParamId::StallMs]) * 1000u);
   if (!f.raised()) f = stall;
   i16 ma[3] = {0, 0, 0};
   if (collision_params_.use_current) hal_.read_currents(ma);
