@@ -47,7 +47,7 @@ TYPED_TEST(ProtocolParser, CommandsWithoutArguments) {
     const ParseResult<T> e = bad<T>(std::string(word) + " 1", Status::InvalidArgument,
                                     ParseProblem::ArgCount);
     EXPECT_EQ(e.error.given, 1);
-    EXPECT_STREQ(e.error.expected, "no");
+    EXPECT_STREQ(e.error.expected.p, "no");
   }
 }
 
@@ -153,7 +153,7 @@ TYPED_TEST(ProtocolParser, ArgumentCounts) {
                         {"report", "1", 0}};
   for (const Case& c : cases) {
     const ParseResult<T> e = bad<T>(c.line, Status::InvalidArgument, ParseProblem::ArgCount);
-    EXPECT_STREQ(e.error.expected, c.expected) << c.line;
+    EXPECT_STREQ(e.error.expected.p, c.expected) << c.line;
     EXPECT_EQ(e.error.given, c.given) << c.line;
   }
 }
@@ -173,7 +173,7 @@ TYPED_TEST(ProtocolParser, NumbersMustBeFiniteDecimals) {
   for (const Case& c : cases) {
     const std::string line = c.line;
     const ParseResult<T> e = bad<T>(line, Status::InvalidArgument, ParseProblem::NotANumber);
-    EXPECT_STREQ(e.error.what, c.what) << c.line;
+    EXPECT_STREQ(e.error.what.p, c.what) << c.line;
     EXPECT_EQ(token(e.error), c.tok) << c.line;
   }
 }
@@ -202,8 +202,8 @@ TYPED_TEST(ProtocolParser, ValuesOutsideTheirDomain) {
   for (const Case& c : cases) {
     const std::string line = c.line;
     const ParseResult<T> e = bad<T>(line, Status::InvalidArgument, ParseProblem::NotInDomain);
-    EXPECT_STREQ(e.error.what, c.what) << c.line;
-    EXPECT_STREQ(e.error.expected, c.expected) << c.line;
+    EXPECT_STREQ(e.error.what.p, c.what) << c.line;
+    EXPECT_STREQ(e.error.expected.p, c.expected) << c.line;
     EXPECT_EQ(token(e.error), c.tok) << c.line;
   }
 }
@@ -215,7 +215,7 @@ TYPED_TEST(ProtocolParser, NamesThatCannotBeParameters) {
   for (const std::string& line : {"get " + longest + "b", std::string("get kp-v"),
                                  std::string("set k.p 1"), std::string("get \"kp\"")}) {
     const ParseResult<T> e = bad<T>(line, Status::UnknownParameter, ParseProblem::BadName);
-    EXPECT_STREQ(e.error.what, "NAME");
+    EXPECT_STREQ(e.error.what.p, "NAME");
     EXPECT_EQ(token(e.error), line.substr(4, line.find(' ', 4) - 4)) << line;
   }
 }

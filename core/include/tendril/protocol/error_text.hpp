@@ -34,6 +34,7 @@
 #include "tendril/protocol/commands.hpp"
 #include "tendril/protocol/messages.hpp"
 #include "tendril/protocol/text.hpp"
+#include "tendril/protocol/texts.hpp"
 #include "tendril/status.hpp"
 
 namespace tendril {
@@ -55,18 +56,10 @@ struct ErrorContext {
   Status latched;            // the latched alarm, Ok if none
 };
 
-// The lower-case word of a state, as status reports show it.
-inline const char* state_word(State s) {
-  switch (s) {
-    case State::Uncalibrated: return "uncalibrated";
-    case State::Idle: return "idle";
-    case State::Moving: return "moving";
-    case State::Jogging: return "jogging";
-    case State::Tracking: return "tracking";
-    case State::Holding: return "holding";
-    case State::Alarm: return "alarm";
-  }
-  return "unknown";
+// The lower-case word of a state, as status reports show it ("uncalibrated", "idle", ...).
+inline const Word& state_word(State s) {
+  const usize i = static_cast<usize>(s);
+  return texts().states[i < 7 ? i : 0];
 }
 
 // `error CODE NAME: ` (or the same after `event alarm `).
@@ -75,40 +68,39 @@ void put_code_head(LineBuffer<C>& b, Status s) {
   b.put_uint(status_code(s));
   b.put(' ');
   b.put(status_name(s));
-  b.put(": ");
+  b.put(':');
+  b.put(' ');
 }
 
 // "J3 ", "axis 2 ", "motor 1 ", "servo 4 " for index > 0, nothing for 0.
-template <usize C>
-void put_index(LineBuffer<C>& b, const char* prefix, i8 index) {
+template <usize C, usize N>
+void put_index(LineBuffer<C>& b, const FlashChars<N>& prefix, i8 index) {
   if (index <= 0) return;
   b.put(prefix);
   b.put_uint(static_cast<u32>(index));
   b.put(' ');
 }
 
-template <typename T, usize C>
-void put_quantity(LineBuffer<C>& b, T v, const char* unit) {
+template <typename T, usize C, usize N>
+void put_quantity(LineBuffer<C>& b, T v, const FlashChars<N>& unit) {
   b.put_fixed(v, k_value_decimals);
-  if (unit[0] != '\0') {
-    b.put(' ');
-    b.put(unit);
-  }
+  b.put(' ');
+  b.put(unit);
 }
 
-// Value and limit of the speed-like codes: per axis in deg/s, for the endpoint in mm/s.
 template <typename T, usize C>
-void put_axis_rate(LineBuffer<C>& b, const Detail<T>& d, const char* middle, const char* end) {
-  const char* unit = d.index > 0 ? "deg/s" : "mm/s";
-  if (d.index > 0) {
-    put_index(b, "axis ", d.index);
+void put_number(LineBuffer<C>& b, T v) {
+  b.put_significant(v, 6);
+}
+
+// "axis N " for index > 0, "endpoint " for 0.
+template <usize C>
+void put_axis(LineBuffer<C>& b, i8 index) {
+  if (index > 0) {
+    put_index(b, texts().axis, index);
   } else {
-    b.put("endpoint ");
+    b.put(texts().endpoint);
   }
-  put_quantity(b, d.value, unit);
-  b.put(middle);
-  put_quantity(b, d.limit, unit);
-  b.put(end);
 }
 
 // The request's command word, or "request" when the failure answers none.
@@ -117,217 +109,203 @@ void put_command(LineBuffer<C>& b, const ErrorContext<T>& c) {
   if (c.has_request) {
     b.put(verb_word(c.verb));
   } else {
-    b.put("request");
+    b.put(texts().request);
   }
+}
+
+// "VALUE MIDDLE LIMIT" for codes that give both in one unit.
+template <typename T, usize C, usize N, usize M>
+void put_value_limit(LineBuffer<C>& b, const Detail<T>& d, const FlashChars<N>& middle,
+                     const FlashChars<M>& unit) {
+  put_quantity(b, d.value, unit);
+  b.put(middle);
+  put_quantity(b, d.limit, unit);
 }
 
 // Appends the message for status s with detail d (see the table at the top of this file).
 template <typename T, usize C>
 void put_detail_message(LineBuffer<C>& b, Status s, const Detail<T>& d, const ErrorContext<T>& c) {
+  const Texts& x = texts();
   switch (s) {
     case Status::InvalidArgument:
       if (c.has_request && c.verb == Verb::Set) {
         b.put(c.name);
         b.put(' ');
-        b.put_significant(c.value, 6);
-        if (c.has_param) {
-          b.put(" outside [");
-          b.put_significant(c.param.min, 6);
-          b.put(", ");
-          b.put_significant(c.param.max, 6);
-          b.put("]");
-          if (c.param.unit != nullptr && c.param.unit[0] != '\0') {
-            b.put(' ');
-            b.put(c.param.unit);
-          }
-        } else {
-          b.put(" not accepted");
+        put_number(b, c.value);
+        if (!c.has_param) {
+          b.put(x.not_accepted);
+          return;
+        }
+        b.put(x.outside);
+        put_number(b, c.param.min);
+        b.put(x.comma);
+        put_number(b, c.param.max);
+        b.put(']');
+        if (c.param.unit != nullptr && c.param.unit[0] != '\0') {
+          b.put(' ');
+          b.put(c.param.unit);
         }
         return;
       }
       put_command(b, c);
       if (d.index > 0) {
-        b.put(" argument ");
+        b.put(x.argument);
         b.put_uint(static_cast<u32>(d.index));
       }
-      b.put(": ");
-      b.put_significant(d.value, 6);
-      b.put(" not accepted");
+      b.put(':');
+      b.put(' ');
+      put_number(b, d.value);
+      b.put(x.not_accepted);
       if (d.limit != 0) {
-        b.put(" (limit ");
-        b.put_significant(d.limit, 6);
+        b.put(x.limit_open);
+        put_number(b, d.limit);
         b.put(')');
       }
       return;
     case Status::ConstraintViolated:
-      put_index(b, "J", d.index);
-      put_quantity(b, d.value, "deg");
-      b.put(", required ");
-      put_quantity(b, d.limit, "deg");
+      put_index(b, x.joint, d.index);
+      put_value_limit(b, d, x.required, x.deg);
       return;
     case Status::OutOfReach:
-      b.put("target ");
-      put_quantity(b, d.value, "mm");
-      b.put(" from the shoulder, links reach ");
-      put_quantity(b, d.limit, "mm");
+      b.put(x.target);
+      put_value_limit(b, d, x.links_reach, x.mm);
       return;
     case Status::JointLimit:
     case Status::SoftLimit:
-      put_index(b, "J", d.index);
-      put_quantity(b, d.value, "deg");
-      b.put(d.value > d.limit ? " above its upper limit " : " below its lower limit ");
-      put_quantity(b, d.limit, "deg");
+      put_index(b, x.joint, d.index);
+      put_value_limit(b, d, d.value > d.limit ? x.above_upper : x.below_lower, x.deg);
       return;
-    case Status::Singular: {
-      const char* unit = d.index > 0 ? "deg" : "mm";
+    case Status::Singular:
       if (d.index > 0) {
-        put_index(b, "J", d.index);
+        put_index(b, x.joint, d.index);
+        put_value_limit(b, d, x.from_singular, x.deg);
       } else {
-        b.put("endpoint ");
+        b.put(x.endpoint);
+        put_value_limit(b, d, x.from_base_axis, x.mm);
       }
-      put_quantity(b, d.value, unit);
-      b.put(d.index > 0 ? " from its singular angle, " : " from the base axis, ");
-      put_quantity(b, d.limit, unit);
-      b.put(" needed");
+      b.put(x.needed);
       return;
-    }
     case Status::Infeasible:
       if (d.value == 0 && d.limit == 0) {  // the planner names only the axis
-        if (d.index > 0) {
-          put_index(b, "axis ", d.index);
-        } else {
-          b.put("endpoint ");
-        }
-        b.put("cannot meet its limits");
+        put_axis(b, d.index);
+        b.put(x.cannot_meet);
         return;
       }
-      put_axis_rate(b, d, " needed, ", " allowed");
+      put_axis(b, d.index);
+      put_value_limit(b, d, x.needed_comma, d.index > 0 ? x.deg_s : x.mm_s);
+      b.put(x.allowed);
       return;
     case Status::UnknownCommand:
-      b.put("not a command (help lists them)");
+      b.put(x.not_a_command);
       return;
     case Status::QueueFull:
-      b.put("queue holds ");
+      b.put(x.queue_holds);
       b.put_uint(d.limit > 0 ? static_cast<u32>(d.limit) : 0u);
-      b.put(" motions, retry after motion_complete");
+      b.put(x.retry_after);
       return;
     case Status::NotAllowed:
       put_command(b, c);
-      b.put(" not allowed while ");
+      b.put(x.not_allowed_while);
       b.put(state_word(c.state));
       return;
     case Status::NotCalibrated:
       put_command(b, c);
-      b.put(" needs calibrate first (arm at the calibration posture)");
+      b.put(x.needs_calibrate);
       return;
     case Status::UnknownParameter:
       b.put('\'');
       b.put(c.name);
-      b.put("' is not a parameter (params lists them)");
+      b.put('\'');
+      b.put(x.is_not_a_parameter);
       return;
     case Status::AlarmLatched:
       put_command(b, c);
-      b.put(" refused: alarm ");
+      b.put(x.refused_alarm);
       b.put_uint(status_code(c.latched));
       b.put(' ');
       b.put(status_name(c.latched));
-      b.put(" latched, send clear");
+      b.put(x.latched_clear);
       return;
     case Status::EmergencyStop:
-      b.put("outputs off, send clear");
+      b.put(x.outputs_off);
       return;
     case Status::SpeedLimit:
-      put_axis_rate(b, d, " over its limit ", "");
+      put_axis(b, d.index);
+      put_value_limit(b, d, x.over_its_limit, d.index > 0 ? x.deg_s : x.mm_s);
       return;
     case Status::FollowingError:
-      put_index(b, "axis ", d.index);
-      b.put("lags ");
-      put_quantity(b, d.value, "deg");
-      b.put(", limit ");
-      put_quantity(b, d.limit, "deg");
+      put_index(b, x.axis, d.index);
+      b.put(x.lags);
+      put_value_limit(b, d, x.comma_limit, x.deg);
       return;
     case Status::Stall:
-      put_index(b, "motor ", d.index);
-      b.put("driven at ");
-      put_quantity(b, d.value, "%");
-      b.put(" duty, encoder still (threshold ");
-      put_quantity(b, d.limit, "%");
+      put_index(b, x.motor, d.index);
+      b.put(x.driven_at);
+      put_value_limit(b, d, x.duty_still, x.percent);
       b.put(')');
       return;
     case Status::Collision:
-      put_index(b, "motor ", d.index);
-      b.put("effort off by ");
-      put_quantity(b, d.value, "V");
-      b.put(", limit ");
-      put_quantity(b, d.limit, "V");
+      put_index(b, x.motor, d.index);
+      b.put(x.effort_off);
+      put_value_limit(b, d, x.comma_limit, x.volt);
       return;
     case Status::LinkTimeout:
-      b.put("host silent for ");
-      put_quantity(b, d.value, "ms");
-      b.put(", limit ");
-      put_quantity(b, d.limit, "ms");
+      b.put(x.host_silent);
+      put_value_limit(b, d, x.comma_limit, x.ms);
       return;
     case Status::ParamsCorrupt:
-      if (c.has_request) {  // a set whose value could not be written
-        b.put("the parameters could not be stored");
-        return;
-      }
-      b.put("stored parameters failed their checksum, defaults loaded");
+      b.put(c.has_request ? x.not_stored : x.params_corrupt);  // a set that could not be written
       return;
     case Status::ParamsVersion:
-      b.put("stored parameters are version ");
-      b.put_significant(d.value, 6);
-      b.put(", expected ");
-      b.put_significant(d.limit, 6);
-      b.put(", defaults loaded");
+      b.put(x.params_version);
+      put_number(b, d.value);
+      b.put(x.expected);
+      put_number(b, d.limit);
+      b.put(x.defaults_loaded);
       return;
     case Status::EncoderImplausible:
-      put_index(b, "motor ", d.index);
-      b.put("encoder jumped ");
-      b.put_significant(d.value, 6);
-      b.put(" counts, at most ");
-      b.put_significant(d.limit, 6);
-      b.put(" possible");
+      put_index(b, x.motor, d.index);
+      b.put(x.encoder_jumped);
+      put_number(b, d.value);
+      b.put(x.counts_at_most);
+      put_number(b, d.limit);
+      b.put(x.possible);
       return;
     case Status::LoopOverrun:
-      b.put("cycle took ");
-      put_quantity(b, d.value, "ms");
-      b.put(", deadline ");
-      put_quantity(b, d.limit, "ms");
+      b.put(x.cycle_took);
+      put_value_limit(b, d, x.deadline, x.ms);
       return;
     case Status::WatchdogReset:
-      b.put("the watchdog restarted the controller");
+      b.put(x.watchdog);
       return;
     case Status::ServoTimeout:
-      put_index(b, "servo ", d.index);
-      b.put("silent for ");
-      put_quantity(b, d.value, "ms");
-      b.put(", limit ");
-      put_quantity(b, d.limit, "ms");
+      put_index(b, x.servo, d.index);
+      b.put(x.silent_for);
+      put_value_limit(b, d, x.comma_limit, x.ms);
       return;
     case Status::ServoFault:
-      put_index(b, "servo ", d.index);
-      b.put("reports fault flags ");
-      b.put_significant(d.value, 6);
+      put_index(b, x.servo, d.index);
+      b.put(x.fault_flags);
+      put_number(b, d.value);
       return;
     case Status::BusOverload:
-      b.put_significant(d.value, 6);
-      b.put(" frames/s, the bus carries ");
-      b.put_significant(d.limit, 6);
+      put_number(b, d.value);
+      b.put(x.frames_bus);
+      put_number(b, d.limit);
       return;
     case Status::MalformedFrame:
-      put_index(b, "servo ", d.index);
-      b.put("sent a frame that does not parse");
+      put_index(b, x.servo, d.index);
+      b.put(x.bad_frame);
       return;
     default:  // Ok, and the framing codes (format.hpp writes those)
       break;
   }
   // Any other code: the detail as it is.
-  put_index(b, "index ", d.index);
-  b.put("value ");
-  b.put_significant(d.value, 6);
-  b.put(", limit ");
-  b.put_significant(d.limit, 6);
+  put_index(b, x.index, d.index);
+  b.put(x.value);
+  put_number(b, d.value);
+  b.put(x.comma_limit);
+  put_number(b, d.limit);
 }
 
 }  // namespace protocol

@@ -21,6 +21,7 @@
 #include "tendril/protocol/messages.hpp"
 #include "tendril/protocol/parser.hpp"
 #include "tendril/protocol/text.hpp"
+#include "tendril/protocol/texts.hpp"
 #include "tendril/status.hpp"
 
 namespace tendril {
@@ -38,54 +39,58 @@ constexpr usize k_max_quoted = 24;
 template <usize C>
 void format_ok(LineBuffer<C>& b) {
   b.clear();
-  b.put("ok");
+  b.put(texts().ok);
 }
 
 // 'word' as sent, shortened to k_max_quoted characters.
 template <usize C>
 void put_quoted(LineBuffer<C>& b, const char* s, usize n) {
   b.put('\'');
+  b.put(s, n > k_max_quoted ? k_max_quoted : n);
   if (n > k_max_quoted) {
-    b.put(s, k_max_quoted);
-    b.put("...");
-  } else {
-    b.put(s, n);
+    for (int i = 0; i < 3; ++i) b.put('.');
   }
   b.put('\'');
+}
+
+// `error CODE NAME: `
+template <usize C>
+void put_error_head(LineBuffer<C>& b, Status s) {
+  b.clear();
+  b.put(texts().error);
+  put_code_head(b, s);
 }
 
 // error CODE NAME: MESSAGE for a controller reply (or a session-level refusal).
 template <typename T, usize C>
 void format_error(LineBuffer<C>& b, Status s, const Detail<T>& d, const ErrorContext<T>& c) {
-  b.clear();
-  b.put("error ");
-  put_code_head(b, s);
+  put_error_head(b, s);
   put_detail_message(b, s, d, c);
 }
 
 // error ... for a line that did not parse (parser.hpp).
 template <typename T, usize C>
 void format_parse_error(LineBuffer<C>& b, const ParseResult<T>& r) {
+  const Texts& x = texts();
   const ParseError& e = r.error;
-  b.clear();
-  b.put("error ");
-  put_code_head(b, r.status);
+  put_error_head(b, r.status);
   switch (e.problem) {
     case ParseProblem::NoCommand:
-      b.put("no command before the checksum");
+      b.put(x.no_command);
       return;
     case ParseProblem::UnknownVerb:
       put_quoted(b, e.token, e.token_len);
-      b.put(" is not a command (help lists them)");
+      b.put(x.is_not_a_command);
       return;
     case ParseProblem::ArgCount: {
       const usize v = static_cast<usize>(e.verb);
+      const bool one = flash_char(e.expected.p) == '1' && flash_char(e.expected.p + 1) == '\0';
       b.put(command_word(v));
-      b.put(" takes ");
+      b.put(x.takes);
       b.put(e.expected);
-      b.put(e.expected[0] == '1' && e.expected[1] == '\0' ? " argument, " : " arguments, ");
+      b.put(one ? x.argument_comma : x.arguments_comma);
       b.put_uint(e.given);
-      b.put(" given (");
+      b.put(x.given_open);
       b.put(command_word(v));
       if (!is_empty(command_args(v))) {
         b.put(' ');
@@ -100,63 +105,68 @@ void format_parse_error(LineBuffer<C>& b, const ParseResult<T>& r) {
       b.put(verb_word(e.verb));
       b.put(' ');
       b.put(e.what);
-      b.put(": ");
+      b.put(':');
+      b.put(' ');
       put_quoted(b, e.token, e.token_len);
       if (e.problem == ParseProblem::NotANumber) {
-        b.put(" is not a number");
+        b.put(x.is_not_a_number);
       } else if (e.problem == ParseProblem::BadName) {
-        b.put(" is not a parameter (params lists them)");
+        b.put(x.is_not_a_parameter);
       } else {
-        b.put(" is not ");
+        b.put(x.is_not);
         b.put(e.expected);
       }
       return;
     case ParseProblem::None:
       break;
   }
-  b.put("not understood");
+  b.put(x.not_understood);
 }
 
 // error ... for a line the reader discarded (line_reader.hpp).
 template <usize C>
 void format_reader_error(LineBuffer<C>& b, const ReaderOutput& o) {
-  b.clear();
-  b.put("error ");
-  put_code_head(b, o.error);
+  const Texts& x = texts();
+  put_error_head(b, o.error);
   if (o.error == Status::LineTooLong) {
-    b.put("over ");
+    b.put(x.over);
     b.put_uint(static_cast<u32>(k_max_line));
-    b.put(" characters, discarded");
+    b.put(x.characters_discarded);
   } else {
-    b.put("byte 0x");
+    b.put(x.byte_0x);
     b.put_hex2(o.bad_byte);
-    b.put(" in column ");
+    b.put(x.in_column);
     b.put_uint(o.bad_column);
-    b.put(" is not printable ASCII");
+    b.put(x.not_printable);
   }
 }
 
 // error 401 ... for a line whose checksum failed (checksum.hpp).
 template <usize C>
 void format_checksum_error(LineBuffer<C>& b, const ChecksumCheck& c) {
-  b.clear();
-  b.put("error ");
-  put_code_head(b, Status::BadChecksum);
+  const Texts& x = texts();
+  put_error_head(b, Status::BadChecksum);
   if (c.malformed) {
-    b.put("'*' must be followed by two hex digits and the end of the line");
+    b.put(x.star_malformed);
     return;
   }
-  b.put("sent *");
+  b.put(x.sent_star);
   b.put_hex2(c.given);
-  b.put(", the text's is *");
+  b.put(x.texts_is_star);
   b.put_hex2(c.computed);
 }
 
-template <typename T, usize C>
-void put_vector(LineBuffer<C>& b, const char* key, const T (&v)[3]) {
+// " KEY="
+template <usize C>
+void put_key(LineBuffer<C>& b, const Tiny& key) {
   b.put(' ');
   b.put(key);
   b.put('=');
+}
+
+template <typename T, usize C>
+void put_vector(LineBuffer<C>& b, const Tiny& key, const T (&v)[3]) {
+  put_key(b, key);
   for (usize i = 0; i < 3; ++i) {
     if (i > 0) b.put(',');
     b.put_fixed(v[i], k_value_decimals);
@@ -164,59 +174,59 @@ void put_vector(LineBuffer<C>& b, const char* key, const T (&v)[3]) {
 }
 
 template <usize C>
-void put_key(LineBuffer<C>& b, const char* key, const char* value) {
-  b.put(' ');
-  b.put(key);
-  b.put('=');
-  b.put(value);
-}
-
-template <usize C>
-void put_key(LineBuffer<C>& b, const char* key, u32 value) {
-  b.put(' ');
-  b.put(key);
-  b.put('=');
-  b.put_uint(value);
+void put_flag(LineBuffer<C>& b, const Tiny& key, bool on) {
+  put_key(b, key);
+  b.put(on ? '1' : '0');
 }
 
 // status state=... cal=... q=... p=... tq=... tp=... fault=... queue=... hold=... reduced=...
 // grip=... t=...
 template <typename T, usize C>
 void format_status(LineBuffer<C>& b, const StatusReport<T>& s) {
+  const Texts& x = texts();
   b.clear();
-  b.put("status");
-  put_key(b, "state", state_word(s.state));
-  put_key(b, "cal", s.calibrated ? 1u : 0u);
-  put_vector(b, "q", s.joints_deg);
-  put_vector(b, "p", s.position_mm);
-  put_vector(b, "tq", s.target_joints_deg);
-  put_vector(b, "tp", s.target_mm);
-  put_key(b, "fault", s.fault == Status::Ok ? "none" : status_name(s.fault));
-  put_key(b, "queue", static_cast<u32>(s.queued));
-  put_key(b, "hold", s.feed_hold ? 1u : 0u);
-  put_key(b, "reduced", s.reduced_speed ? 1u : 0u);
-  put_key(b, "grip", s.gripper_closed ? "closed" : "open");
-  b.put(" t=");
+  b.put(x.status);
+  put_key(b, x.key_state);
+  b.put(state_word(s.state));
+  put_flag(b, x.key_cal, s.calibrated);
+  put_vector(b, x.key_q, s.joints_deg);
+  put_vector(b, x.key_p, s.position_mm);
+  put_vector(b, x.key_tq, s.target_joints_deg);
+  put_vector(b, x.key_tp, s.target_mm);
+  put_key(b, x.key_fault);
+  if (s.fault == Status::Ok) {
+    b.put(x.none);
+  } else {
+    b.put(status_name(s.fault));
+  }
+  put_key(b, x.key_queue);
+  b.put_uint(s.queued);
+  put_flag(b, x.key_hold, s.feed_hold);
+  put_flag(b, x.key_reduced, s.reduced_speed);
+  put_key(b, x.key_grip);
+  b.put(s.gripper_closed ? x.closed : x.open);
+  b.put(x.key_t);
   b.put_fixed(s.time_s, k_time_decimals);
 }
 
 // event motion_complete | event alarm CODE NAME: MESSAGE | event boot ARM VERSION [...]
 template <typename T, usize C>
 void format_event(LineBuffer<C>& b, const Event<T>& e, const char* arm, const char* version) {
+  const Texts& x = texts();
   b.clear();
-  b.put("event ");
+  b.put(x.event);
   const ErrorContext<T> none{};
   switch (e.kind) {
     case EventKind::MotionComplete:
-      b.put("motion_complete");
+      b.put(x.motion_complete);
       return;
     case EventKind::AlarmRaised:
-      b.put("alarm ");
+      b.put(x.alarm);
       put_code_head(b, e.status);
       put_detail_message(b, e.status, e.detail, none);
       return;
     case EventKind::Boot:
-      b.put("boot ");
+      b.put(x.boot);
       b.put_word(arm);
       b.put(' ');
       b.put_word(version);
@@ -227,22 +237,24 @@ void format_event(LineBuffer<C>& b, const Event<T>& e, const char* arm, const ch
       }
       return;
   }
-  b.put("unknown");
+  b.put(x.unknown);
 }
 
 // param NAME VALUE UNIT [MIN, MAX]
 template <typename T, usize C>
 void format_param(LineBuffer<C>& b, const ParamInfo<T>& p) {
   b.clear();
-  b.put("param ");
+  b.put(texts().param);
   b.put_word(p.name != nullptr ? p.name : "");
   b.put(' ');
   b.put_significant(p.value, k_param_digits);
   b.put(' ');
   b.put_word(p.unit != nullptr ? p.unit : "");
-  b.put(" [");
+  b.put(' ');
+  b.put('[');
   b.put_significant(p.min, k_param_digits);
-  b.put(", ");
+  b.put(',');
+  b.put(' ');
   b.put_significant(p.max, k_param_digits);
   b.put(']');
 }
@@ -256,13 +268,14 @@ void format_help(LineBuffer<C>& b, usize i) {
   const CommandSpec& c =
       i < k_command_count ? command_spec(i) : realtime_help(i - k_command_count);
   b.clear();
-  b.put("help ");
+  b.put(texts().help);
   b.put(FlashText{c.word});
   if (!is_empty(FlashText{c.args})) {
     b.put(' ');
     b.put(FlashText{c.args});
   }
-  b.put(": ");
+  b.put(':');
+  b.put(' ');
   b.put(FlashText{c.text});
 }
 
@@ -273,31 +286,32 @@ constexpr usize k_info_lines = 6;
 // report_max_hz.
 template <typename T, usize C>
 void format_info(LineBuffer<C>& b, usize i, const char* arm, const char* version, T loop_hz) {
+  const Texts& x = texts();
   b.clear();
-  b.put("info ");
+  b.put(x.info);
   switch (i) {
     case 0:
-      b.put("arm ");
+      b.put(x.info_arm);
       b.put_word(arm);
       return;
     case 1:
-      b.put("version ");
+      b.put(x.info_version);
       b.put_word(version);
       return;
     case 2:
-      b.put("protocol ");
+      b.put(x.info_protocol);
       b.put_uint(k_protocol_version);
       return;
     case 3:
-      b.put("loop_hz ");
+      b.put(x.info_loop_hz);
       b.put_significant(loop_hz, k_param_digits);
       return;
     case 4:
-      b.put("max_line ");
+      b.put(x.info_max_line);
       b.put_uint(static_cast<u32>(k_max_line));
       return;
     default:
-      b.put("report_max_hz ");
+      b.put(x.info_report_max_hz);
       b.put_uint(static_cast<u32>(k_max_report_hz));
       return;
   }

@@ -17,6 +17,7 @@
 #include "tendril/protocol/messages.hpp"
 #include "tendril/protocol/number.hpp"
 #include "tendril/protocol/text.hpp"
+#include "tendril/protocol/texts.hpp"
 #include "tendril/status.hpp"
 
 namespace tendril {
@@ -39,9 +40,10 @@ enum class ParseProblem : u8 {
 struct ParseError {
   ParseProblem problem;
   Verb verb;             // the command, unless NoCommand/UnknownVerb
-  const char* what;      // the argument's name ("MOTOR", "SPEED_mm_s"), "" for the command
-  const char* expected;  // ArgCount: the counts allowed ("3 or 4"); NotInDomain: what is
+  FlashText what;        // the argument's name ("MOTOR", "SPEED_mm_s"), "" for the command
+  FlashText expected;    // ArgCount: the counts allowed ("3 or 4"); NotInDomain: what is
                          // allowed ("1, 2 or 3", "> 0"); otherwise ""
+                         // (both in program memory: texts.hpp)
   const char* token;     // the offending word as sent (not NUL-terminated)
   u8 token_len;
   u8 given;              // ArgCount: the number of arguments given
@@ -65,31 +67,32 @@ namespace parse_detail {
 // Most words a request has: the command and five arguments (jog's three are the most).
 constexpr usize k_max_words = 6;
 
-template <typename T>
-ParseResult<T> failure(ParseResult<T> r, Status s, ParseProblem p, const char* what,
-                       const char* expected, const Token& t) {
+template <typename T, usize N, usize M>
+ParseResult<T> failure(ParseResult<T> r, Status s, ParseProblem p, const FlashChars<N>& what,
+                       const FlashChars<M>& expected, const Token& t) {
   r.status = s;
   r.error.problem = p;
-  r.error.what = what;
-  r.error.expected = expected;
+  r.error.what = FlashText{what.c};
+  r.error.expected = FlashText{expected.c};
   r.error.token = t.s;
   r.error.token_len = t.n;
   return r;
 }
 
-template <typename T>
-ParseResult<T> count_error(ParseResult<T> r, const char* expected, usize given) {
+template <typename T, usize N>
+ParseResult<T> count_error(ParseResult<T> r, const FlashChars<N>& expected, usize given) {
   r.status = Status::InvalidArgument;
   r.error.problem = ParseProblem::ArgCount;
-  r.error.expected = expected;
+  r.error.expected = FlashText{expected.c};
   r.error.given = static_cast<u8>(given > 255 ? 255 : given);
   return r;
 }
 
-// Index of the word among the NUL-terminated `words` (a list ending in nullptr), or -1.
-inline int match_word(const Token& t, const char* const* words) {
-  for (int i = 0; words[i] != nullptr; ++i) {
-    if (equals_word(t.s, t.n, words[i])) return i;
+// Index of the word among the n `words` (program memory), or -1.
+template <usize N, usize K>
+int match_word(const Token& t, const FlashChars<N> (&words)[K]) {
+  for (usize i = 0; i < K; ++i) {
+    if (equals_word(t.s, t.n, FlashText{words[i].c})) return static_cast<int>(i);
   }
   return -1;
 }
@@ -103,7 +106,9 @@ ParseResult<T> parse_request(const char* text, usize n) {
   using parse_detail::failure;
   ParseResult<T> r{};
   r.status = Status::Ok;
-  r.error = ParseError{ParseProblem::None, Verb::Help, "", "", text, 0, 0};
+  const Texts& x = texts();
+  r.error = ParseError{ParseProblem::None, Verb::Help, FlashText{x.empty.c},
+                       FlashText{x.empty.c}, text, 0, 0};
   Request<T>& q = r.request;
   q.verb = Verb::Help;
   // Split into words.
@@ -129,7 +134,7 @@ ParseResult<T> parse_request(const char* text, usize n) {
   usize v = 0;
   while (v < k_command_count && !equals_word(w[0].s, w[0].n, command_word(v))) ++v;
   if (v == k_command_count) {
-    return failure(r, Status::UnknownCommand, ParseProblem::UnknownVerb, "", "", w[0]);
+    return failure(r, Status::UnknownCommand, ParseProblem::UnknownVerb, x.empty, x.empty, w[0]);
   }
   q.verb = static_cast<Verb>(v);
   r.error.verb = q.verb;
@@ -137,9 +142,9 @@ ParseResult<T> parse_request(const char* text, usize n) {
   const Token* a = w + 1;
 
   // A finite number into out, or r becomes the failure naming the argument.
-  auto number = [&r](const Token& t, const char* what, T& out) {
+  auto number = [&r, &x](const Token& t, const Word& what, T& out) {
     if (parse_number(t.s, t.n, out)) return true;
-    r = failure(r, Status::InvalidArgument, ParseProblem::NotANumber, what, "", t);
+    r = failure(r, Status::InvalidArgument, ParseProblem::NotANumber, what, x.empty, t);
     return false;
   };
   switch (q.verb) {
@@ -151,13 +156,13 @@ ParseResult<T> parse_request(const char* text, usize n) {
     case Verb::Stop:
     case Verb::Clear:
     case Verb::Estop:
-      if (argc != 0) return count_error(r, "no", argc);
+      if (argc != 0) return count_error(r, x.count_none, argc);
       return r;
 
     case Verb::Get:
     case Verb::Set: {
       const bool set = q.verb == Verb::Set;
-      if (argc != (set ? 2u : 1u)) return count_error(r, set ? "2" : "1", argc);
+      if (argc != (set ? 2u : 1u)) return count_error(r, set ? x.count_2 : x.count_1, argc);
       const Token& name = a[0];
       bool ok = name.n <= k_max_name;
       for (usize i = 0; ok && i < name.n; ++i) {
@@ -165,35 +170,36 @@ ParseResult<T> parse_request(const char* text, usize n) {
         ok = (c >= 'a' && c <= 'z') || is_digit(c) || c == '_';
       }
       if (!ok) {
-        return failure(r, Status::UnknownParameter, ParseProblem::BadName, "NAME", "", name);
+        return failure(r, Status::UnknownParameter, ParseProblem::BadName, x.arg_name, x.empty,
+                       name);
       }
       for (usize i = 0; i < name.n; ++i) q.name[i] = to_lower(name.s[i]);
       q.name[name.n] = '\0';
       if (set) {
-        if (!number(a[1], "VALUE", q.arg[0])) return r;
+        if (!number(a[1], x.arg_value, q.arg[0])) return r;
         q.argc = 1;
       }
       return r;
     }
 
     case Verb::Jog: {
-      if (argc < 2 || argc > 3) return count_error(r, "2 or 3", argc);
+      if (argc < 2 || argc > 3) return count_error(r, x.count_2_3, argc);
       if (a[0].n != 1 || a[0].s[0] < '1' || a[0].s[0] > '3') {
-        return failure(r, Status::InvalidArgument, ParseProblem::NotInDomain, "MOTOR",
-                       "1, 2 or 3", a[0]);
+        return failure(r, Status::InvalidArgument, ParseProblem::NotInDomain, x.arg_motor,
+                       x.allow_motor, a[0]);
       }
       q.selector = static_cast<u8>(a[0].s[0] - '0');
       const char d = a[1].n == 1 ? a[1].s[0] : '\0';
       if (d != '+' && d != '-' && d != '0') {
-        return failure(r, Status::InvalidArgument, ParseProblem::NotInDomain, "direction",
-                       "+, - or 0", a[1]);
+        return failure(r, Status::InvalidArgument, ParseProblem::NotInDomain, x.arg_direction,
+                       x.allow_direction, a[1]);
       }
       q.direction = static_cast<i8>(d == '+' ? 1 : (d == '-' ? -1 : 0));
       if (argc == 3) {
-        if (!number(a[2], "DUTY_%", q.arg[0])) return r;
+        if (!number(a[2], x.arg_duty, q.arg[0])) return r;
         if (!(q.arg[0] >= 0 && q.arg[0] <= 100)) {
-          return failure(r, Status::InvalidArgument, ParseProblem::NotInDomain, "DUTY_%",
-                         "in [0, 100]", a[2]);
+          return failure(r, Status::InvalidArgument, ParseProblem::NotInDomain, x.arg_duty,
+                         x.allow_percent, a[2]);
         }
         q.argc = 1;
       }
@@ -202,81 +208,74 @@ ParseResult<T> parse_request(const char* text, usize n) {
 
     case Verb::Move:
     case Verb::Joints: {
-      if (argc < 3 || argc > 4) return count_error(r, "3 or 4", argc);
-      const bool move = q.verb == Verb::Move;
-      static const char* const names[2][4] = {{"T1", "T2", "T3", "SPEED_deg_s"},
-                                              {"X", "Y", "Z", "SPEED_mm_s"}};
+      if (argc < 3 || argc > 4) return count_error(r, x.count_3_4, argc);
+      const Word(&names)[4] = q.verb == Verb::Move ? x.arg_xyz : x.arg_joint;
       for (usize i = 0; i < argc; ++i) {
-        if (!number(a[i], names[move][i], q.arg[i])) return r;
+        if (!number(a[i], names[i], q.arg[i])) return r;
       }
       if (argc == 4 && !(q.arg[3] > 0)) {
-        return failure(r, Status::InvalidArgument, ParseProblem::NotInDomain, names[move][3],
-                       "> 0", a[3]);
+        return failure(r, Status::InvalidArgument, ParseProblem::NotInDomain, names[3],
+                       x.allow_positive, a[3]);
       }
       q.argc = static_cast<u8>(argc);
       return r;
     }
 
     case Verb::Run: {
-      static const char* const shapes[] = {"circle", "square", nullptr};
-      static const char* const planes[] = {"xy", "xz", "yz", nullptr};
-      if (argc < 1 || argc > 2) return count_error(r, "1 or 2", argc);
-      const int shape = parse_detail::match_word(a[0], shapes);
+      if (argc < 1 || argc > 2) return count_error(r, x.count_1_2, argc);
+      const int shape = parse_detail::match_word(a[0], x.shapes);
       if (shape < 0) {
-        return failure(r, Status::InvalidArgument, ParseProblem::NotInDomain, "shape",
-                       "circle or square", a[0]);
+        return failure(r, Status::InvalidArgument, ParseProblem::NotInDomain, x.arg_shape,
+                       x.allow_shape, a[0]);
       }
       if (shape == 1) {
-        if (argc != 1) return count_error(r, "1 (square has no plane)", argc);
+        if (argc != 1) return count_error(r, x.count_square, argc);
         q.selector = static_cast<u8>(RunShape::Square);
         return r;
       }
-      if (argc != 2) return count_error(r, "2 (circle needs a plane)", argc);
-      const int plane = parse_detail::match_word(a[1], planes);
+      if (argc != 2) return count_error(r, x.count_circle, argc);
+      const int plane = parse_detail::match_word(a[1], x.planes);
       if (plane < 0) {
-        return failure(r, Status::InvalidArgument, ParseProblem::NotInDomain, "plane",
-                       "xy, xz or yz", a[1]);
+        return failure(r, Status::InvalidArgument, ParseProblem::NotInDomain, x.arg_plane,
+                       x.allow_plane, a[1]);
       }
       q.selector = static_cast<u8>(plane);  // RunShape::CircleXy, CircleXz, CircleYz
       return r;
     }
 
     case Verb::Point: {
-      static const char* const axes[] = {"x", "y", "z", nullptr};
-      if (argc != 2) return count_error(r, "2", argc);
-      const int axis = parse_detail::match_word(a[0], axes);
+      if (argc != 2) return count_error(r, x.count_2, argc);
+      const int axis = parse_detail::match_word(a[0], x.axes);
       if (axis < 0) {
-        return failure(r, Status::InvalidArgument, ParseProblem::NotInDomain, "axis",
-                       "x, y or z", a[0]);
+        return failure(r, Status::InvalidArgument, ParseProblem::NotInDomain, x.arg_axis,
+                       x.allow_axis, a[0]);
       }
       q.selector = static_cast<u8>(axis);
-      if (!number(a[1], "STEP_mm", q.arg[0])) return r;
+      if (!number(a[1], x.arg_step, q.arg[0])) return r;
       q.argc = 1;
       return r;
     }
 
     case Verb::Gripper:
     case Verb::Reduced: {
-      static const char* const grip[] = {"close", "open", nullptr};
-      static const char* const onoff[] = {"off", "on", nullptr};
       const bool gripper = q.verb == Verb::Gripper;
-      if (argc != 1) return count_error(r, "1", argc);
-      const int which = parse_detail::match_word(a[0], gripper ? grip : onoff);
+      if (argc != 1) return count_error(r, x.count_1, argc);
+      const int which = parse_detail::match_word(a[0], gripper ? x.grip : x.onoff);
       if (which < 0) {
         return failure(r, Status::InvalidArgument, ParseProblem::NotInDomain,
-                       gripper ? "state" : "mode", gripper ? "open or close" : "on or off",
-                       a[0]);
+                       gripper ? x.arg_state : x.arg_mode,
+                       gripper ? x.allow_grip : x.allow_onoff, a[0]);
       }
       q.selector = static_cast<u8>(which);  // 1 open/on, 0 close/off
       return r;
     }
 
     case Verb::Report: {
-      if (argc != 1) return count_error(r, "1", argc);
-      if (!number(a[0], "RATE_hz", q.arg[0])) return r;
+      if (argc != 1) return count_error(r, x.count_1, argc);
+      if (!number(a[0], x.arg_rate, q.arg[0])) return r;
       if (!(q.arg[0] >= 0 && q.arg[0] <= k_max_report_hz)) {
-        return failure(r, Status::InvalidArgument, ParseProblem::NotInDomain, "RATE_hz",
-                       "in [0, 100]", a[0]);
+        return failure(r, Status::InvalidArgument, ParseProblem::NotInDomain, x.arg_rate,
+                       x.allow_percent, a[0]);
       }
       q.argc = 1;
       return r;

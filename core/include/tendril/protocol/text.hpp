@@ -26,6 +26,12 @@ struct FlashText {
   const char* p;
 };
 
+// A string of at most N - 1 characters stored in a table in program memory (texts.hpp).
+template <usize N>
+struct FlashChars {
+  char c[N];
+};
+
 // The character at p, a pointer into program memory.
 inline char flash_char(const char* p) {
 #if defined(__AVR__)
@@ -117,6 +123,11 @@ class LineBuffer {
       if (c == '\0') return;
       put(c);
     }
+  }
+  // A string of a table in program memory.
+  template <usize N>
+  void put(const FlashChars<N>& t) {
+    put(FlashText{t.c});
   }
   // A NUL-terminated string with every blank or control character replaced by '_', so that
   // it stays one word of the line.
