@@ -45,6 +45,15 @@ TEST(PlantHal, StartsAtTheCalibrationPosture) {
   EXPECT_EQ(counts[2], 0);
 }
 
+TEST(PlantHal, StartsElsewhereWhenTold) {
+  PlantHal hal(paper_plant_params(), Vec3<double>{{test::deg(10), test::deg(100), test::deg(-80)}});
+  EXPECT_NEAR(hal.plant().state().joints_rad[0], test::deg(10), 1e-12);
+  EXPECT_NEAR(hal.plant().state().joints_rad[2], test::deg(-80), 1e-12);
+  i32 counts[3];
+  hal.read_encoders(counts);
+  EXPECT_EQ(counts[1], 0);  // zero at power-up, wherever that is
+}
+
 TEST(PlantHal, BridgeWritesMoveTheCountsTheRightWay) {
   PlantHal hal;
   const control::HBridgeCommand run[3] = {test::forward(700), test::reverse(799), test::forward(799)};

@@ -12,27 +12,16 @@ PointMass at(double a, double b, double r0 = 0, double z0 = 0) {
   return PointMass{"", 0.0, a, b, r0, z0};
 }
 
-// Adds `p` with its mass to the running sums; r is its horizontal distance from the base axis.
-struct Sums {
-  double m_a = 0, m_b = 0;             // sum m a, sum m b
-  double m_aa = 0, m_bb = 0, m_ab = 0;  // sum m a^2, m b^2, m a b
-  double m_rr = 0, m_ra = 0, m_rb = 0;  // sum m r^2, m r a, m r b
-  double m_rrdot = 0;                   // sum m r r'
-};
-
-void accumulate(Sums& s, double mass, double a, double b, double r0, double c2, double s2,
-                double c3, double s3, double th2_rate, double a3_rate) {
-  const double r = r0 + a * c2 + b * c3;
-  const double r_dot = -a * s2 * th2_rate - b * s3 * a3_rate;
+void add_moments(MassMoments& s, double mass, double a, double b, double r0) {
   s.m_a += mass * a;
   s.m_b += mass * b;
   s.m_aa += mass * a * a;
   s.m_bb += mass * b * b;
   s.m_ab += mass * a * b;
-  s.m_rr += mass * r * r;
-  s.m_ra += mass * r * a;
-  s.m_rb += mass * r * b;
-  s.m_rrdot += mass * r * r_dot;
+  s.m_r0 += mass * r0;
+  s.m_r0a += mass * r0 * a;
+  s.m_r0b += mass * r0 * b;
+  s.m_r0r0 += mass * r0 * r0;
 }
 
 }  // namespace
@@ -75,29 +64,47 @@ double moving_mass_kg(const ArmMasses& arm) {
   return s;
 }
 
-AxisDynamics axis_dynamics(const worm3dof::Model<double>& m, const ArmMasses& arm,
-                           const Vec3d& axis_rad, const Vec3d& axis_rad_s, double endpoint_kg,
+MassMoments mass_moments(const worm3dof::Model<double>& m, const ArmMasses& arm,
+                         double endpoint_kg) {
+  MassMoments s{};
+  for (const PointMass& p : arm.points) add_moments(s, p.mass_kg, p.a_m, p.b_m, p.r0_m);
+  if (endpoint_kg > 0) {
+    add_moments(s, endpoint_kg, m.l2_m, m.l3_m, m.l4_m * std::cos(m.theta_end_rad));
+  }
+  s.inertia[0] = arm.column_inertia_kgm2 + arm.pulley_inertia_kgm2[0];
+  s.inertia[1] = arm.pulley_inertia_kgm2[1];
+  s.inertia[2] = arm.pulley_inertia_kgm2[2];
+  return s;
+}
+
+AxisDynamics axis_dynamics(const MassMoments& s, const Vec3d& axis_rad, const Vec3d& axis_rad_s,
                            double g_m_s2) {
   const double th2 = axis_rad[1] + std::numbers::pi / 2.0, a3 = axis_rad[2];
   const double c2 = std::cos(th2), s2 = std::sin(th2), c3 = std::cos(a3), s3 = std::sin(a3);
   const double w1 = axis_rad_s[0], w2 = axis_rad_s[1], w3 = axis_rad_s[2];
-  Sums s;
-  for (const PointMass& p : arm.points) accumulate(s, p.mass_kg, p.a_m, p.b_m, p.r0_m, c2, s2, c3, s3, w2, w3);
-  if (endpoint_kg > 0) {
-    accumulate(s, endpoint_kg, m.l2_m, m.l3_m, m.l4_m * std::cos(m.theta_end_rad), c2, s2, c3, s3,
-               w2, w3);
-  }
+  // With r = r0 + a c2 + b c3 for every point:
+  const double m_ra = s.m_r0a + s.m_aa * c2 + s.m_ab * c3;   // sum m r a
+  const double m_rb = s.m_r0b + s.m_ab * c2 + s.m_bb * c3;   // sum m r b
+  const double m_rr = s.m_r0r0 + s.m_aa * c2 * c2 + s.m_bb * c3 * c3 +
+                      2.0 * (s.m_r0a * c2 + s.m_r0b * c3 + s.m_ab * c2 * c3);  // sum m r^2
+  const double m_rrdot = -w2 * s2 * m_ra - w3 * s3 * m_rb;  // sum m r r'
   const double cos23 = c2 * c3 + s2 * s3;  // cos(theta2 - A3)
   const double sin23 = s2 * c3 - c2 * s3;  // sin(theta2 - A3)
   AxisDynamics d{};
-  d.mass.m[0][0] = arm.column_inertia_kgm2 + arm.pulley_inertia_kgm2[0] + s.m_rr;
-  d.mass.m[1][1] = arm.pulley_inertia_kgm2[1] + s.m_aa;
-  d.mass.m[2][2] = arm.pulley_inertia_kgm2[2] + s.m_bb;
+  d.mass.m[0][0] = s.inertia[0] + m_rr;
+  d.mass.m[1][1] = s.inertia[1] + s.m_aa;
+  d.mass.m[2][2] = s.inertia[2] + s.m_bb;
   d.mass.m[1][2] = d.mass.m[2][1] = cos23 * s.m_ab;
   d.gravity_nm = Vec3d{{0.0, -g_m_s2 * c2 * s.m_a, -g_m_s2 * c3 * s.m_b}};
-  d.bias_nm = Vec3d{{2.0 * w1 * s.m_rrdot, s.m_ab * sin23 * w3 * w3 + w1 * w1 * s2 * s.m_ra,
-                     -s.m_ab * sin23 * w2 * w2 + w1 * w1 * s3 * s.m_rb}};
+  d.bias_nm = Vec3d{{2.0 * w1 * m_rrdot, s.m_ab * sin23 * w3 * w3 + w1 * w1 * s2 * m_ra,
+                     -s.m_ab * sin23 * w2 * w2 + w1 * w1 * s3 * m_rb}};
   return d;
+}
+
+AxisDynamics axis_dynamics(const worm3dof::Model<double>& m, const ArmMasses& arm,
+                           const Vec3d& axis_rad, const Vec3d& axis_rad_s, double endpoint_kg,
+                           double g_m_s2) {
+  return axis_dynamics(mass_moments(m, arm, endpoint_kg), axis_rad, axis_rad_s, g_m_s2);
 }
 
 double gravity_energy_j(const worm3dof::Model<double>& m, const ArmMasses& arm,

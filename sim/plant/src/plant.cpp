@@ -38,9 +38,9 @@ Mat3d inverse3(const Mat3d& a) {
   c.m[2][0] = m[1][0] * m[2][1] - m[1][1] * m[2][0];
   c.m[2][1] = m[0][1] * m[2][0] - m[0][0] * m[2][1];
   c.m[2][2] = m[0][0] * m[1][1] - m[0][1] * m[1][0];
-  const double det = m[0][0] * c.m[0][0] + m[0][1] * c.m[1][0] + m[0][2] * c.m[2][0];
+  const double inv_det = 1.0 / (m[0][0] * c.m[0][0] + m[0][1] * c.m[1][0] + m[0][2] * c.m[2][0]);
   for (auto& row : c.m)
-    for (double& x : row) x /= det;
+    for (double& x : row) x *= inv_det;
   return c;
 }
 
@@ -108,7 +108,7 @@ void Plant::power_up(const Vec3<double>& theta_rad) {
   }
   // The arm at rest: each belt stretched by what holds the joint still (the motors locked by
   // their worms), on the loaded side of any backlash.
-  const Vec3<double> load = external_loads();
+  const Vec3<double> load = external_loads(true);
   for (usize i = 0; i < 3; ++i) {
     Axis& x = ax_[i];
     const double elastic = -load[i] / p_.belts[i].stiffness_nm_rad;
@@ -227,30 +227,39 @@ EncoderLevels Plant::encoder_levels(usize axis) const {
 // --- Physics ---
 
 // Gravity, endpoint forces and end stops as generalized forces on the axes (N m); also the
-// mass matrix and velocity terms (dyn_), the endpoint's motion and the contact force.
-Vec3<double> Plant::external_loads() {
+// mass matrix and velocity terms (dyn_), the contact force and, when `endpoint` is set or an
+// obstacle needs them, the endpoint's position and velocity. (Without obstacles and external
+// force the sub-steps skip the kinematics: gravity comes from the mass model alone.)
+Vec3<double> Plant::external_loads(bool endpoint) {
   const worm3dof::Model<double>& m = p_.model;
   const Vec3<double> a{{ax_[0].axis_rad, ax_[1].axis_rad, ax_[2].axis_rad}};
   const Vec3<double> ad{{ax_[0].axis_rad_s, ax_[1].axis_rad_s, ax_[2].axis_rad_s}};
   const worm3dof::Joints<double> q =
       worm3dof::joints_from_control(m, worm3dof::control_from_axis(a));
   const double qd[4] = {ad[0], ad[1], ad[2] - ad[1], -ad[2]};
-  dyn_ = axis_dynamics(m, p_.masses, a, ad, endpoint_mass_kg(), p_.gravity_m_s2);
-
-  endpoint_m_ = worm3dof::forward(m, q).p_m;
-  const Mat4<double> j = worm3dof::jacobian(m, q);
-  for (usize r = 0; r < 3; ++r) {
-    endpoint_m_s_[r] = 0;
-    for (usize c = 0; c < 4; ++c) endpoint_m_s_[r] += j.m[r][c] * qd[c];
+  const double end_kg = endpoint_mass_kg();
+  if (end_kg != moments_kg_) {  // the payload or the held object changed
+    moments_ = mass_moments(m, p_.masses, end_kg);
+    moments_kg_ = end_kg;
   }
-  contact_n_ = Vec3<double>{};
-  for (const Obstacle& o : obstacles_) contact_n_ = contact_n_ + contact(o, endpoint_m_, endpoint_m_s_).force_n;
+  dyn_ = axis_dynamics(moments_, a, ad, p_.gravity_m_s2);
 
-  // Endpoint force through J^T (eq. 16), the end stops on theta1..theta3, both mapped to the
-  // axes by virtual work (axis_torques).
-  const Vec3<double> f = external_f_ + contact_n_;
+  const bool forces = external_f_[0] != 0 || external_f_[1] != 0 || external_f_[2] != 0;
   Vec4<double> tau{};
-  for (usize c = 0; c < 4; ++c) tau[c] = j.m[0][c] * f[0] + j.m[1][c] * f[1] + j.m[2][c] * f[2];
+  contact_n_ = Vec3<double>{};
+  if (endpoint || forces || !obstacles_.empty()) {
+    endpoint_m_ = worm3dof::forward(m, q).p_m;
+    const Mat4<double> j = worm3dof::jacobian(m, q);
+    for (usize r = 0; r < 3; ++r) {
+      endpoint_m_s_[r] = 0;
+      for (usize c = 0; c < 4; ++c) endpoint_m_s_[r] += j.m[r][c] * qd[c];
+    }
+    for (const Obstacle& o : obstacles_) contact_n_ = contact_n_ + contact(o, endpoint_m_, endpoint_m_s_).force_n;
+    // Endpoint force through J^T (eq. 16), mapped to the axes below by virtual work.
+    const Vec3<double> f = external_f_ + contact_n_;
+    for (usize c = 0; c < 4; ++c) tau[c] = j.m[0][c] * f[0] + j.m[1][c] * f[1] + j.m[2][c] * f[2];
+  }
+  // The end stops on theta1..theta3.
   std::array<bool, 3> stop{};
   if (p_.stops.enabled) {
     const double margin = deg(p_.stops.margin_deg);
@@ -385,7 +394,7 @@ void Plant::link_side(double h, const Vec3<double>& q_gen) {
 }
 
 void Plant::substep(double h, double sense_alpha) {
-  const Vec3<double> load = external_loads();
+  const Vec3<double> load = external_loads(false);
   Vec3<double> q_gen = load;
   const CircuitConditions base{supply_on_, false, false};
   for (usize i = 0; i < 3; ++i) {
@@ -420,7 +429,7 @@ void Plant::step(double dt_s) {
 }
 
 void Plant::refresh_state() {
-  (void)external_loads();  // loads, contact and endpoint motion at the final state
+  (void)external_loads(true);  // loads, contact and endpoint motion at the final state
   const worm3dof::Model<double>& m = p_.model;
   PlantState& s = state_;
   s.time_s = time_s_;

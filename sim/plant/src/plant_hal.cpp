@@ -7,6 +7,11 @@ namespace tendril::sim {
 
 PlantHal::PlantHal(const PlantParams& p) : plant_(p) { eeprom_.fill(0xFF); }
 
+PlantHal::PlantHal(const PlantParams& p, const Vec3<double>& start_theta_rad) : plant_(p) {
+  eeprom_.fill(0xFF);
+  plant_.power_up(start_theta_rad);
+}
+
 void PlantHal::read_encoders(i32 (&counts)[3]) {
   for (usize i = 0; i < 3; ++i) counts[i] = plant_.encoder_count(i) - count_zero_[i];
 }

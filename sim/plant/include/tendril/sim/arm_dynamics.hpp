@@ -58,6 +58,18 @@ ArmMasses paper_arm_masses(const worm3dof::Model<double>& m);
 // Total moving mass of the upper arm (kg), without what the endpoint carries.
 double moving_mass_kg(const ArmMasses& arm);
 
+// The moments of the point masses that the dynamics need (kg, kg m, kg m^2); constant, so
+// computed once: r = r0 + a c2 + b c3 makes every pose-dependent sum a combination of them.
+struct MassMoments {
+  double m_a, m_b, m_aa, m_bb, m_ab;  // sum m a, m b, m a^2, m b^2, m a b
+  double m_r0, m_r0a, m_r0b, m_r0r0;  // sum m r0, m r0 a, m r0 b, m r0^2
+  double inertia[3];                  // column and pulleys: added to M's diagonal
+};
+
+// The moments of `arm`, plus `endpoint_kg` at the endpoint of model m.
+MassMoments mass_moments(const worm3dof::Model<double>& m, const ArmMasses& arm,
+                         double endpoint_kg);
+
 struct AxisDynamics {
   Mat3d mass;        // M(A) (kg m^2)
   Vec3d gravity_nm;  // generalized force of gravity on each axis (N m, + along +A)
@@ -68,6 +80,10 @@ struct AxisDynamics {
 // (gripper, payload and held object) at the endpoint and gravity g (m/s^2).
 AxisDynamics axis_dynamics(const worm3dof::Model<double>& m, const ArmMasses& arm,
                            const Vec3d& axis_rad, const Vec3d& axis_rad_s, double endpoint_kg,
+                           double g_m_s2);
+
+// The same from precomputed moments (the simulation's inner loop).
+AxisDynamics axis_dynamics(const MassMoments& mm, const Vec3d& axis_rad, const Vec3d& axis_rad_s,
                            double g_m_s2);
 
 // Potential energy of gravity (J) at A, zero on the base plane: for checks of the dynamics.

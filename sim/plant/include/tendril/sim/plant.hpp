@@ -145,7 +145,7 @@ class Plant {
   double total_ratio(usize i) const;  // motor turns per joint turn
   double gearbox_axis_rad(usize i) const;
   double belt_torque(usize i);
-  Vec3<double> external_loads();
+  Vec3<double> external_loads(bool endpoint);
   void substep(double h, double sense_alpha);
   void motor_side(usize i, double h, double motor_torque_nm, double belt_torque_nm);
   void link_side(double h, const Vec3<double>& q_gen);
@@ -161,6 +161,8 @@ class Plant {
   Vec3<double> external_f_{};
   bool supply_on_ = true;
   double time_s_ = 0;
+  MassMoments moments_{};   // of p_.masses with moments_kg_ at the endpoint
+  double moments_kg_ = -1;  // none computed yet
   AxisDynamics dyn_{};
   Vec3<double> endpoint_m_{}, endpoint_m_s_{}, contact_n_{};
   PlantState state_{};

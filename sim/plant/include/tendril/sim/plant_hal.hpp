@@ -7,7 +7,8 @@
 // The parameter storage is a 4096-byte array standing in for the ATmega2560's EEPROM (erased
 // bytes read 0xFF). It survives restart(), which models a reset of the controller board:
 // outputs off, encoder counts from zero again (they count since the board's power-up), the
-// arm itself where it was. The simulated arm starts at the calibration posture.
+// arm itself where it was. The simulated arm starts at the calibration posture unless a start
+// posture is given.
 #pragma once
 
 #include <array>
@@ -24,6 +25,8 @@ class PlantHal {
   static constexpr usize k_eeprom_bytes = 4096;  // ATmega2560
 
   explicit PlantHal(const PlantParams& p = paper_plant_params());
+  // The arm powered up at rest at joint angles theta1..theta3 (rad) instead.
+  PlantHal(const PlantParams& p, const Vec3<double>& start_theta_rad);
 
   // --- The HAL members (controller/hal.hpp) ---
   void read_encoders(i32 (&counts)[3]);
