@@ -1,4 +1,7 @@
-tendril_add_test(scurve_test SOURCES velocity_change_test.cpp scurve_test.cpp otg_test.cpp)
+tendril_add_test(scurve_test SOURCES velocity_change_test.cpp scurve_test.cpp otg_test.cpp
+                                     roots_test.cpp)
+# The fast solver against a slow, independent one that samples every piece finely.
+tendril_add_test(scurve_reference_test SOURCES scurve_reference_test.cpp)
 tendril_add_test(path_test SOURCES path_test.cpp point_mode_test.cpp)
 
 # Minimality against an independent oracle: a linear program (GLPK) over piecewise-constant

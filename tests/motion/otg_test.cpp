@@ -4,6 +4,7 @@
 #include <cmath>
 #include <random>
 
+#include "scurve_reference.hpp"
 #include "scurve_testing.hpp"
 #include "support/sweep.hpp"
 #include "tendril/motion/otg.hpp"
@@ -50,6 +51,65 @@ TEST(Otg, SixAxesFinishTogether) {
     if (tr.duration > slowest * (1 + 1e-9)) ++extended;
   }
   EXPECT_LT(extended, test::sweep_count(100000) / 5 / 10);
+}
+
+TEST(Otg, BlockedDurationIsExtendedToTheNextProfile) {
+  // Axis 0 takes 9.492 s at best, and cannot take any duration between 9.548 s and
+  // 11.873 s (its distance crosses the target twice inside one piece of its family: the
+  // profiles there end the blocked interval). Axis 1 takes 10 s at best (rest to rest over 8
+  // with all limits 1), so together they need 11.873 s.
+  Input<double, 2> in{{0, 0},
+                      {1.9791633739494343, 0},
+                      {-0.19014591245137796, 0},
+                      {0.49793004124098061, 8},
+                      {-1.3193331759948088, 0},
+                      {3.270418848769173, 1},
+                      {0.49644925859185823, 1},
+                      {0.15661560577673378, 1},
+                      true};
+  Trajectory<double, 2> tr{};
+  ASSERT_EQ(calculate(in, tr).status, Status::Ok);
+  EXPECT_NEAR(tr.duration, 11.8728859575, 1e-9);
+  for (usize i = 0; i < 2; ++i) {
+    EXPECT_NEAR(tr.axis[i].duration, tr.duration, 1e-9) << i;
+    EXPECT_TRUE(test::check_profile(detail::axis_input(in, i), tr.axis[i], 1e-9, 1e-8, 0)) << i;
+  }
+  // The reference solver agrees that axis 0 is blocked all the way there.
+  const AxisInput<double> a0 = detail::axis_input(in, 0);
+  double vp;
+  for (int k = 0; k <= 40; ++k) {
+    const double t = 10.0 + (tr.duration - 10.0) * (k + 0.5) / 41;
+    EXPECT_FALSE(test::reference::with_duration(a0, t, vp)) << t;
+  }
+  EXPECT_TRUE(test::reference::with_duration(a0, tr.duration, vp));
+}
+
+TEST(Otg, ExtendedDurationsAreTheShortest) {
+  // Wherever synchronising had to extend the duration, every duration between the slowest
+  // axis's and the one found is blocked for some axis, by the reference solver.
+  std::mt19937_64 rng(test::sweep_seed() + 9);
+  long extended = 0;
+  for (long n = 0; n < test::sweep_count(100000) / 20; ++n) {
+    const Input<double, 6> in = random_input<6>(rng, n);
+    Trajectory<double, 6> tr{};
+    ASSERT_EQ(calculate(in, tr).status, Status::Ok) << n;
+    double slowest = 0;
+    for (usize i = 0; i < 6; ++i)
+      slowest = std::max(slowest, time_optimal(detail::axis_input(in, i)).profile.duration);
+    if (tr.duration <= slowest * (1 + 1e-9)) continue;
+    ++extended;
+    for (int k = 1; k <= 16; ++k) {
+      const double t = slowest + (tr.duration - slowest) * k / 17;
+      bool all_fit = true;
+      for (usize i = 0; i < 6 && all_fit; ++i) {
+        double vp;
+        all_fit = test::reference::with_duration(detail::axis_input(in, i), t, vp);
+      }
+      EXPECT_FALSE(all_fit) << "sample " << n << ": every axis can take " << t << " s, less than "
+                            << tr.duration;
+    }
+  }
+  EXPECT_GT(extended, 10);  // the sweep does meet blocked durations
 }
 
 TEST(Otg, RestToRestSynchronisedAxesStayProportional) {

@@ -6,6 +6,7 @@
 #include <limits>
 #include <random>
 
+#include "scurve_reference.hpp"
 #include "scurve_testing.hpp"
 #include "support/sweep.hpp"
 #include "tendril/motion/scurve.hpp"
@@ -69,6 +70,72 @@ TEST(SCurve, MovingStartOvershootsAndComesBack) {
   EXPECT_TRUE(test::check_profile(in, r.profile, 1e-12, 1e-10, 0));
 }
 
+TEST(SCurve, AlreadyAtTheTargetTakesNoTime) {
+  // At rest, moving, and at either velocity limit: nothing to do.
+  for (double v : {0.0, 0.7, -1.0, 1.0}) {
+    const AxisInput<double> in{{0.3, v, 0}, 0.3, v, {1, 2, 3}};
+    const AxisResult<double> r = time_optimal(in);
+    ASSERT_EQ(r.status, Status::Ok) << v;
+    EXPECT_EQ(r.profile.duration, 0.0) << v;
+    EXPECT_TRUE(test::check_profile(in, r.profile, 1e-12, 1e-15, 0)) << v;
+    // Any longer duration is blocked while moving (it would drift off), met at rest.
+    EXPECT_EQ(with_duration(in, 0.5).status, v == 0 ? Status::Ok : Status::Infeasible) << v;
+  }
+}
+
+TEST(SCurve, ZeroDistanceWhileMovingTurnsBack) {
+  // Moving at 0.5 with the target where it starts, at the same velocity: it must reverse and
+  // come back up to speed.
+  const AxisInput<double> in{{0, 0.5, 0.2}, 0, 0.5, {1, 1, 1}};
+  const AxisResult<double> r = time_optimal(in);
+  ASSERT_EQ(r.status, Status::Ok);
+  EXPECT_LT(r.peak_velocity, 0.0);
+  EXPECT_TRUE(test::check_profile(in, r.profile, 1e-12, 1e-12, 0));
+  EXPECT_NEAR(r.profile.duration, test::reference::time_optimal(in).time, 1e-12);
+}
+
+TEST(SCurve, TinyDistanceAtSpeedIsCruised) {
+  // 1e-12 to go at 0.8 and the same target velocity: the peak that would cover it with a
+  // dip of velocity is 1e-25 from 0.8, which double cannot tell from 0.8 itself; a cruise of
+  // 1.25e-12 s covers it, and lands within rounding of the target.
+  for (double dp : {1e-12, 1e-10, 3e-9}) {
+    const AxisInput<double> in{{1.0, 0.8, 0}, 1.0 + dp, 0.8, {1, 1, 1}};
+    const AxisResult<double> r = time_optimal(in);
+    ASSERT_EQ(r.status, Status::Ok) << dp;
+    const double to_go = in.target_p - in.start.p;  // dp as the positions round it
+    EXPECT_NEAR(r.profile.duration, to_go / 0.8, 1e-6 * to_go / 0.8) << dp;
+    EXPECT_TRUE(test::check_profile(in, r.profile, 1e-12, 1e-15, 0)) << dp;
+  }
+}
+
+TEST(SCurve, StartBrakingOntoTheVelocityLimit) {
+  // v0 + a0^2 / (2J) = V: ramping a0 down to zero lands exactly on V, then it cruises.
+  const AxisInput<double> in{{0, 0.875, 0.5}, 10, 0, {1, 1, 1}};
+  const AxisResult<double> r = time_optimal(in);
+  ASSERT_EQ(r.status, Status::Ok);
+  EXPECT_EQ(r.profile.t[0], 0.0);
+  EXPECT_NEAR(r.profile.t[2], 0.5, 1e-15);
+  EXPECT_NEAR(r.profile.knot[3].v, 1.0, 1e-15);
+  EXPECT_GT(r.profile.t[3], 0.0);
+  EXPECT_TRUE(test::check_profile(in, r.profile, 1e-12, 1e-12, 0));
+  EXPECT_NEAR(r.profile.duration, test::reference::time_optimal(in).time, 1e-12);
+}
+
+TEST(SCurve, StartJustAboveTheVelocityLimitBrakes) {
+  // Fed back states may pass V by rounding: within the input tolerance the start is clamped
+  // onto V, and braking (a0 < 0) or not, the profile stays within the limits.
+  const double eps = std::numeric_limits<double>::epsilon();
+  for (double a0 : {0.0, -0.5, -2.0}) {
+    const AxisInput<double> in{{0, 1.5 * (1 + 16 * eps), a0}, -3, 0, {1.5, 2, 4}};
+    const AxisResult<double> r = time_optimal(in);
+    ASSERT_EQ(r.status, Status::Ok) << a0;
+    EXPECT_TRUE(test::check_profile(in, r.profile, 1e-12, 1e-12, 0)) << a0;
+    const AxisResult<double> w = with_duration(in, r.profile.duration * 1.5);
+    ASSERT_EQ(w.status, Status::Ok) << a0;
+    EXPECT_TRUE(test::check_profile(in, w.profile, 1e-12, 1e-12, 0)) << a0;
+  }
+}
+
 TEST(SCurve, SamplingIsContinuousAtEveryPhaseBoundary) {
   AxisInput<double> in{{0.3, -0.2, 0.4}, 2.0, 0.3, {1, 2, 3}};
   const AxisResult<double> r = time_optimal(in);
@@ -98,6 +165,20 @@ void sweep(long count, double rel, double abs_tol) {
 TEST(SCurve, MillionRandomProfilesDouble) { sweep<double>(test::sweep_count(1000000), 1e-9, 1e-8); }
 
 TEST(SCurve, RandomProfilesFloat) { sweep<float>(test::sweep_count(100000) / 2, 1e-4, 2e-3); }
+
+// At the family's edges (test::edge_axis_input) in float: within the limits, and at the
+// target to float's rounding of the distances involved.
+TEST(SCurve, EdgeProfilesFloat) {
+  std::mt19937_64 rng(test::sweep_seed() + 5);
+  for (long n = 0; n < test::sweep_count(100000) / 2; ++n) {
+    const AxisInput<float> in = test::edge_axis_input<float>(rng);
+    const AxisResult<float> r = time_optimal(in);
+    ASSERT_EQ(r.status, Status::Ok) << "sample " << n << ": " << axis_fault_text(r.fault);
+    const double t = r.profile.duration, V = in.limits.v_max, A = in.limits.a_max;
+    const double scale = std::fabs(in.start.p) + std::fabs(in.target_p) + (V + A * t) * t;
+    ASSERT_TRUE(test::check_profile(in, r.profile, 1e-4, 1e-3 * (1 + scale), n));
+  }
+}
 
 TEST(SCurve, PrescribedDurationsRestToRest) {
   // Rest to rest, every duration at or above the optimum can be met.

@@ -34,6 +34,43 @@ motion::AxisInput<T> random_axis_input(std::mt19937_64& rng, long n) {
   return in;
 }
 
+// A random single-axis input that lands on the edges of the family: limits over four decades,
+// a start acceleration of zero or at its largest, a start velocity at rest, at the limit or
+// braking exactly onto it, a target velocity at rest, at +-V or equal to the start's, and a
+// distance of zero, next to nothing, or far.
+template <typename T>
+motion::AxisInput<T> edge_axis_input(std::mt19937_64& rng) {
+  std::uniform_real_distribution<double> u(-1, 1);
+  std::uniform_int_distribution<int> pick(0, 5);
+  auto decade = [&] { return std::pow(10.0, 2 * u(rng)); };
+  const double V = decade(), A = decade(), J = decade();
+  const double a_top = std::min(A, std::sqrt(2 * J * V));  // |coast| <= V
+  const int ka = pick(rng);
+  const double a = ka == 0 ? 0 : ka == 1 ? a_top : ka == 2 ? -a_top : a_top * u(rng);
+  const double coast = a * std::fabs(a) / (2 * J);
+  const double lo = std::max(-V, -V - coast), hi = std::min(V, V - coast);
+  const int kv = pick(rng);
+  const double v = std::clamp(kv == 0   ? lo
+                              : kv == 1 ? hi
+                              : kv == 2 ? 0.0
+                                        : lo + (hi - lo) * (u(rng) + 1) / 2,
+                              lo, hi);
+  const int kf = pick(rng);
+  const double vf = kf == 0 ? V : kf == 1 ? -V : kf == 2 ? 0.0 : kf == 3 ? v : V * u(rng);
+  const int kd = pick(rng);
+  const double dp = kd == 0   ? 0.0
+                    : kd == 1 ? 1e-9 * u(rng)
+                    : kd == 2 ? 1e-4 * u(rng)
+                    : kd == 3 ? 100 * u(rng)
+                              : 3 * u(rng);
+  motion::AxisInput<T> in{};
+  in.limits = {static_cast<T>(V), static_cast<T>(A), static_cast<T>(J)};
+  in.start = {static_cast<T>(u(rng)), static_cast<T>(v), static_cast<T>(a)};
+  in.target_p = static_cast<T>(double(in.start.p) + dp);
+  in.target_v = static_cast<T>(vf);
+  return in;
+}
+
 // Checks one profile: phases non-negative, |j|, |a|, |v| within the limits to `rel` relative,
 // and the target state reached to `abs_tol`. Returns false (after reporting) on a failure.
 template <typename T>

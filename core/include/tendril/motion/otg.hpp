@@ -69,15 +69,23 @@ inline AxisInput<T> axis_input(const Input<T, N>& in, usize i) {
                       {in.max_velocity[i], in.max_acceleration[i], in.max_jerk[i]}};
 }
 
-// Fits every axis but `slowest` to `duration`; false if one cannot meet it.
+// One axis of a calculation: its input, checked and clamped onto its limits, and its family.
+template <typename T>
+struct AxisPlan {
+  AxisInput<T> input;
+  Family<T> family;
+};
+
+// Fits every axis but `exempt` to `duration`; false if one cannot meet it.
 template <typename T, usize N>
-inline bool fit_all(const Input<T, N>& in, T duration, usize slowest, Trajectory<T, N>& out) {
+inline bool fit_all(const AxisPlan<T> (&plan)[N], T duration, usize exempt,
+                    Trajectory<T, N>& out) {
   for (usize i = 0; i < N; ++i) {
-    if (i == slowest) continue;
-    const AxisResult<T> r = with_duration(axis_input(in, i), duration);
-    if (r.status != Status::Ok) return false;
-    out.axis[i] = r.profile;
+    T vp;
+    if (i != exempt && !fit_profile(plan[i].input, plan[i].family, duration, out.axis[i], vp))
+      return false;
   }
+  out.duration = duration;
   return true;
 }
 
@@ -86,37 +94,47 @@ inline bool fit_all(const Input<T, N>& in, T duration, usize slowest, Trajectory
 // Computes the trajectory for `in`. On failure `out` is unspecified.
 template <typename T, usize N>
 inline CalculationError calculate(const Input<T, N>& in, Trajectory<T, N>& out) {
+  detail::AxisPlan<T> plan[N];
+  detail::Candidate<T> fastest[N];
   usize slowest = 0;
+  for (usize i = 0; i < N; ++i) {
+    const AxisInput<T> a = detail::axis_input(in, i);
+    const AxisFault fault = detail::validate(a);
+    if (fault != AxisFault::None)
+      return CalculationError{Status::InvalidArgument, static_cast<u8>(i), fault};
+    plan[i].input = detail::clamped(a);
+    plan[i].family = detail::family_of(plan[i].input);
+    if (!detail::fastest(plan[i].family, fastest[i]))
+      return CalculationError{Status::Infeasible, static_cast<u8>(i), AxisFault::NoProfile};
+    if (fastest[i].time > fastest[slowest].time) slowest = i;
+  }
+  // Each axis's time-optimal profile, built only where it is kept: all of them unless
+  // synchronising, else the slowest one's, whose duration the others take.
+  const bool sync = in.synchronize && N > 1;
   out.duration = 0;
   for (usize i = 0; i < N; ++i) {
-    const AxisResult<T> r = time_optimal(detail::axis_input(in, i));
-    if (r.status != Status::Ok) return CalculationError{r.status, static_cast<u8>(i), r.fault};
-    out.axis[i] = r.profile;
-    if (r.profile.duration > out.duration) {
-      out.duration = r.profile.duration;
-      slowest = i;
-    }
+    if (sync && i != slowest) continue;
+    const detail::AxisPlan<T>& p = plan[i];
+    detail::build(p.input, detail::halves(p.family, fastest[i].vp), fastest[i].cruise,
+                  out.axis[i]);
+    out.duration = math::max(out.duration, out.axis[i].duration);
   }
-  if (!in.synchronize || N == 1) return CalculationError{Status::Ok, 0, AxisFault::None};
+  if (!sync) return CalculationError{Status::Ok, 0, AxisFault::None};
 
   // Synchronise. Usually every other axis can take the slowest one's duration. An axis that
   // starts or ends moving may have that duration blocked; a blocked interval of durations can
   // only end at the duration of another profile of that axis's family (scurve.hpp), so those
   // are tried in ascending order. Should none fit (rounding at an interval's end), longer
   // durations are searched, doubling the extension, then bisected back.
-  Trajectory<T, N> trial = out;
-  if (detail::fit_all(in, out.duration, slowest, trial)) {
-    trial.duration = out.duration;
-    out = trial;
-    return CalculationError{Status::Ok, 0, AxisFault::None};
-  }
-  T cands[8 * N];
+  const T t_opt = out.duration;
+  if (detail::fit_all(plan, t_opt, slowest, out)) return CalculationError{Status::Ok, 0, AxisFault::None};
+  T cands[detail::k_max_candidates * N];
   usize nc = 0;
   for (usize i = 0; i < N; ++i) {
-    T c[8];
+    T c[detail::k_max_candidates];
     const usize k = detail::candidate_durations(detail::axis_input(in, i), c);
     for (usize j = 0; j < k; ++j)
-      if (c[j] > out.duration) cands[nc++] = c[j];
+      if (c[j] > t_opt) cands[nc++] = c[j];
   }
   for (usize i = 1; i < nc; ++i)
     for (usize k = i; k > 0 && cands[k] < cands[k - 1]; --k) {
@@ -125,38 +143,28 @@ inline CalculationError calculate(const Input<T, N>& in, Trajectory<T, N>& out) 
       cands[k - 1] = t;
     }
   const T nudge = static_cast<T>(1) + static_cast<T>(64) * math::epsilon<T>();
-  for (usize i = 0; i < nc; ++i) {
-    const T d = cands[i] * nudge;
-    if (detail::fit_all(in, d, N, trial)) {
-      trial.duration = d;
-      out = trial;
+  for (usize i = 0; i < nc; ++i)  // N: no axis is exempt any more
+    if (detail::fit_all(plan, cands[i] * nudge, N, out))
       return CalculationError{Status::Ok, 0, AxisFault::None};
-    }
-  }
-  T lo = out.duration, hi = out.duration;
-  T step = out.duration * static_cast<T>(1e-6) + static_cast<T>(1e-9f);
+  T lo = t_opt, hi = t_opt;
+  T step = t_opt * static_cast<T>(1e-6) + static_cast<T>(1e-9f);
   bool ok = false;
   for (int k = 0; k < 60 && !ok; ++k) {
     lo = hi;
-    hi = out.duration + step;
+    hi = t_opt + step;
     step *= 2;
-    ok = detail::fit_all(in, hi, N, trial);  // N: no axis is exempt any more
+    ok = detail::fit_all(plan, hi, N, out);
   }
   if (!ok) return CalculationError{Status::Infeasible, static_cast<u8>(slowest), AxisFault::NoProfile};
-  Trajectory<T, N> best = trial;
   for (int k = 0; k < 50; ++k) {
     const T mid = (lo + hi) / 2;
     if (!(mid > lo && mid < hi)) break;
-    if (detail::fit_all(in, mid, N, trial)) {
+    if (detail::fit_all(plan, mid, N, out))
       hi = mid;
-      best = trial;
-    } else {
+    else
       lo = mid;
-    }
   }
-  // The once-slowest axis also takes the common duration.
-  out = best;
-  out.duration = hi;
+  detail::fit_all(plan, hi, N, out);  // met before: the same numbers meet it again
   return CalculationError{Status::Ok, 0, AxisFault::None};
 }
 
@@ -212,7 +220,7 @@ class Generator {
       // Land exactly on the target state.
       for (usize i = 0; i < N; ++i) {
         const AxisState<T> e = out.trajectory.axis[i].at(out.trajectory.duration);
-        if (out.trajectory.axis[i].knot[AxisProfile<T>::k_phases].v == 0) {
+        if (last_.target_velocity[i] == 0) {
           out.new_position[i] = e.p;
           out.new_velocity[i] = 0;
           out.new_acceleration[i] = 0;

@@ -8,17 +8,29 @@
 // with each velocity change the time-optimal one (velocity_change.hpp): jerk +-J ramps with an
 // acceleration hold at +-A when the change is large. The free parameter is the peak velocity
 // vp. The time-optimal profile either cruises at +-V, or has no cruise and a vp in [-V, V] at
-// which the two changes alone cover the distance; that distance is a continuous, piecewise
-// smooth function of vp, whose pieces meet where an acceleration peak reaches A or a change
-// switches direction, so sampling at those breakpoints and refining sign changes finds the
-// candidates. Over 2 million random problems, sampling each piece eight times more finely never
-// found a shorter profile (and the LP test in tests/motion checks minimality independently). Profiles of a prescribed longer duration (to synchronise axes) use the same
-// family with a cruise at |vp| <= V.
+// which the two changes alone cover the distance. That distance D(vp) and the changes' time
+// h(vp) are known in closed form (scurve_family.hpp): continuous, and smooth between the
+// breakpoints where a peak acceleration reaches A or a change switches direction. So:
+//
+// - when the changes alone fall short of the distance even at vp = V (or -V), cruising at the
+//   limit is the fastest profile: no other can be ahead of it at any time;
+// - otherwise D is evaluated at the breakpoints, and on every piece where it crosses the
+//   distance the crossing is found by Newton's method (math/roots.hpp), in the square root of
+//   the distance from a breakpoint where the slope is infinite. h is concave on each piece, so
+//   a piece whose two ends take longer than the best profile found so far is skipped.
+//
+// Profiles of a prescribed longer duration (to synchronise axes) use the same family with a
+// cruise at |vp| <= V: on each interval of peaks whose changes fit into the duration, found by
+// Newton on h, the distance covered grows with vp, and its crossing is found by Newton again.
+// tests/motion checks both against an independent solver that samples every piece finely and
+// keeps every candidate, and minimality against a linear program.
 //
 // Nothing is allocated; every loop is bounded.
 #pragma once
 
+#include "tendril/math/roots.hpp"
 #include "tendril/motion/axis_profile.hpp"
+#include "tendril/motion/scurve_family.hpp"
 #include "tendril/motion/velocity_change.hpp"
 #include "tendril/port/math.hpp"
 #include "tendril/port/types.hpp"
@@ -67,6 +79,7 @@ struct AxisResult {
   T peak_velocity;         // vp
 };
 
+
 namespace detail {
 
 // Relative tolerance for limit checks on the input (rounding of states fed back each cycle).
@@ -75,31 +88,20 @@ constexpr T input_tolerance() {
   return static_cast<T>(64) * math::epsilon<T>();
 }
 
-// The two velocity changes for a peak velocity vp, and the distance and time they take.
+// The two velocity changes for a peak velocity vp, and the time they take.
 template <typename T>
 struct Halves {
   VelocityChange<T> first;
   VelocityChange<T> second;
-  T time;      // both changes, no cruise
-  T distance;  // both changes, no cruise
+  T time;  // both changes, no cruise
 };
 
 template <typename T>
-inline T change_distance(T v, T a, const VelocityChange<T>& c) {
-  AxisState<T> s{0, v, a};
-  for (usize k = 0; k < 3; ++k) s = integrate(s, c.j[k], c.t[k]);
-  return s.p;
-}
-
-template <typename T>
-inline Halves<T> halves(const AxisInput<T>& in, T vp) {
-  const T A = in.limits.a_max, J = in.limits.j_max;
-  Halves<T> h{};
-  h.first = velocity_change(in.start.v, in.start.a, vp, A, J);
-  h.second = velocity_change(vp, static_cast<T>(0), in.target_v, A, J);
+inline Halves<T> halves(const Family<T>& f, T vp) {
+  Halves<T> h;
+  h.first = first_change(f, vp);
+  h.second = second_change(f, vp);
   h.time = h.first.duration + h.second.duration;
-  h.distance = change_distance(in.start.v, in.start.a, h.first) +
-               change_distance(vp, static_cast<T>(0), h.second);
   return h;
 }
 
@@ -114,70 +116,13 @@ inline void build(const AxisInput<T>& in, const Halves<T>& h, T cruise, AxisProf
   out.t[3] = cruise > 0 ? cruise : static_cast<T>(0);
   out.j[3] = 0;
   out.knot[0] = in.start;
-  out.integrate_knots();
-}
-
-// Sample points for the peak velocity: the ends, the breakpoints of the distance function
-// inside (-V, V), and `subdivisions` points inside each piece. Returns the count.
-template <typename T>
-inline usize peak_samples(const AxisInput<T>& in, usize subdivisions, T (&out)[64]) {
-  if (subdivisions > 7) subdivisions = 7;  // 8 points + 7 pieces x 7 fit in 64
-  const T V = in.limits.v_max, A = in.limits.a_max, J = in.limits.j_max;
-  const T v0 = in.start.v, a0 = in.start.a, vf = in.target_v;
-  const T reach = (A * A - a0 * a0 / 2) / J;
-  const T raw[8] = {-V, V, v0 + a0 * math::fabs(a0) / (2 * J), v0 + reach, v0 - reach,
-                    vf, vf + A * A / J, vf - A * A / J};
-  T pts[8];
-  usize n = 0;
-  for (usize i = 0; i < 8; ++i)
-    if (raw[i] >= -V && raw[i] <= V) pts[n++] = raw[i];
-  // Insertion sort of at most 8 values.
-  for (usize i = 1; i < n; ++i)
-    for (usize k = i; k > 0 && pts[k] < pts[k - 1]; --k) {
-      const T t = pts[k];
-      pts[k] = pts[k - 1];
-      pts[k - 1] = t;
-    }
-  usize m = 0;
-  for (usize i = 0; i < n; ++i) {
-    if (m > 0 && pts[i] <= out[m - 1]) continue;
-    if (i > 0 && m > 0) {
-      const T lo = out[m - 1];
-      for (usize s = 1; s <= subdivisions; ++s)
-        out[m++] = lo + (pts[i] - lo) * static_cast<T>(s) / static_cast<T>(subdivisions + 1);
-    }
-    out[m++] = pts[i];
+  out.duration = 0;
+  for (usize k = 0; k < AxisProfile<T>::k_phases; ++k) {
+    out.knot[k + 1] = integrate(out.knot[k], out.j[k], out.t[k]);
+    out.duration += out.t[k];
+    // The first change ends at zero acceleration; its rounding would grow over a long cruise.
+    if (k == 2) out.knot[3].a = 0;
   }
-  return m;
-}
-
-// Refines a bracketed root of f on [lo, hi] (f(lo), f(hi) of opposite signs or zero) by the
-// Illinois variant of regula falsi with a bisection safeguard.
-template <typename T, typename F>
-inline T refine_root(F f, T lo, T flo, T hi, T fhi) {
-  if (flo == 0) return lo;
-  if (fhi == 0) return hi;
-  int side = 0;
-  for (int it = 0; it < 200; ++it) {
-    T x = (lo * fhi - hi * flo) / (fhi - flo);
-    if (!(x > lo && x < hi)) x = (lo + hi) / 2;
-    if (it % 8 == 7) x = (lo + hi) / 2;  // guarantees progress on flat pieces
-    const T fx = f(x);
-    if (fx == 0) return x;
-    if ((fx < 0) == (flo < 0)) {
-      lo = x;
-      flo = fx;
-      if (side == -1) fhi /= 2;
-      side = -1;
-    } else {
-      hi = x;
-      fhi = fx;
-      if (side == 1) flo /= 2;
-      side = 1;
-    }
-    if (hi - lo <= math::epsilon<T>() * 4 * (math::fabs(lo) + math::fabs(hi) + static_cast<T>(1e-30f))) break;
-  }
-  return math::fabs(flo) < math::fabs(fhi) ? lo : hi;
 }
 
 template <typename T>
@@ -207,58 +152,356 @@ inline AxisInput<T> clamped(AxisInput<T> in) {
   return in;
 }
 
-}  // namespace detail
-
-namespace detail {
-
-// Calls visit(vp, cruise_s, time_s, halves) for every profile of the family that reaches the target:
-// cruises at +-V where the changes alone fall short, and every peak velocity at which they
-// cover the distance exactly. `in` must be valid and clamped.
-template <typename T, typename Visit>
-inline void for_each_candidate(const AxisInput<T>& in, Visit visit) {
-  const T V = in.limits.v_max;
-  const T dp = in.target_p - in.start.p;
-  auto gap = [&](T vp) { return halves(in, vp).distance - dp; };
-  auto zero_cruise = [&](T vp) {
-    const Halves<T> h = halves(in, vp);
-    visit(vp, static_cast<T>(0), h.time, h);
-  };
-
-  // Cruising at the velocity limit, either way.
-  const Halves<T> h_hi = halves(in, V), h_lo = halves(in, -V);
-  const T g_hi = h_hi.distance - dp, g_lo = h_lo.distance - dp;
-  if (g_hi <= 0) visit(V, -g_hi / V, h_hi.time - g_hi / V, h_hi);
-  if (g_lo >= 0) visit(-V, g_lo / V, h_lo.time + g_lo / V, h_lo);
-
-  // No cruise: the roots of the distance gap over the peak velocity, bracketed between the
-  // breakpoints (the ends -V and V are the first and last of them).
-  T xs[64] = {};
-  const usize n = peak_samples(in, 0, xs);
-  T prev_x = xs[0], prev_g = g_lo;
-  if (prev_g == 0) visit(prev_x, static_cast<T>(0), h_lo.time, h_lo);
-  for (usize i = 1; i < n; ++i) {
-    const T x = xs[i], g = i + 1 == n ? g_hi : gap(x);
-    if (g == 0) {
-      zero_cruise(x);
-    } else if ((g < 0) != (prev_g < 0) && prev_g != 0) {
-      zero_cruise(refine_root(gap, prev_x, prev_g, x, g));
-    }
-    prev_x = x;
-    prev_g = g;
-  }
+template <typename T>
+inline Family<T> family_of(const AxisInput<T>& in) {
+  return family(in.start, in.target_p, in.target_v, in.limits);
 }
 
-// The durations of every profile of the family that reaches the target (at most 8, unsorted).
-// A synchronised duration can only be blocked up to one of these (otg.hpp). Returns the count;
-// 0 for invalid input.
+// Relative width at which root solves stop (Newton's last step is far more precise).
 template <typename T>
-inline usize candidate_durations(const AxisInput<T>& input, T (&out)[8]) {
-  if (validate(input) != AxisFault::None) return 0;
+constexpr T root_tolerance() {
+  return static_cast<T>(2) * math::epsilon<T>();
+}
+
+// Absolute floor of a root solve's tolerance along `map`, against y = 0: a tiny fraction of
+// the velocity limit, or of its square root.
+template <typename T>
+inline T root_floor(const Family<T>& f, const EndMap<T>& map) {
+  const T eps = math::epsilon<T>();
+  return map.root ? eps * math::sqrt(eps * f.V) : eps * eps * f.V;
+}
+
+// One profile of the family.
+template <typename T>
+struct Candidate {
+  T vp;      // peak velocity
+  T cruise;  // s at vp
+  T time;    // s in all
+};
+
+// Whether the family has a square-root end at breakpoint x on side dir (+1: right of x): a
+// peak acceleration is zero there. At vf on both sides; at c1 on the side where the first
+// change starts by undoing a0 (both when a0 = 0).
+template <typename T>
+inline bool root_end(const Family<T>& f, T x, T dir) {
+  if (x == f.vf) return true;
+  if (x == f.c1) return dir > 0 ? !(f.a0 > 0) : !(f.a0 < 0);
+  return false;
+}
+
+// The peak velocity in the piece [a, b] at which the changes cover the distance, given the
+// gaps D - dp at its ends (of opposite signs).
+template <typename T>
+inline T distance_root(const Family<T>& f, T a, T ga, T b, T gb) {
+  bool ra = root_end(f, a, static_cast<T>(1)), rb = root_end(f, b, static_cast<T>(-1));
+  if (ra && rb) {  // both ends singular: keep the half with the crossing
+    const T m = a + (b - a) / 2, gm = at(f, m).dist - f.dp;
+    if (gm == 0) return m;
+    if ((gm < 0) == (ga < 0)) {
+      a = m;
+      ga = gm;
+      ra = false;
+    } else {
+      b = m;
+      gb = gm;
+      rb = false;
+    }
+  }
+  const EndMap<T> map = rb ? EndMap<T>{b, static_cast<T>(-1), true, a}
+                           : EndMap<T>{a, static_cast<T>(1), ra, b};
+  auto gap = [&](T y, T& slope) {
+    const T x = map.x_of(y);
+    const FamilyPoint<T> p = at(f, x);
+    slope = (x * p.slope + p.peaks) * map.dx_dy(y);
+    return p.dist - f.dp;
+  };
+  const T y_far = map.y_of(map.x_far);
+  return map.x_of(math::newton_bracketed(gap, static_cast<T>(0), rb ? gb : ga, y_far,
+                                         rb ? ga : gb, root_tolerance<T>(),
+                                         root_floor(f, map)));
+}
+
+// Near a square-root end the distance can jump by more than rounding from one representable
+// peak velocity to the next, so the root of D - dp may lie between two of them. Then the
+// nearest peak (on the way to the end of the piece [a, b] whose gap has that sign) at which
+// the changes fall short is taken instead, and a short cruise there covers the rest. `x` and
+// `p` are the root and the family there; returns the cruise (s).
+template <typename T>
+inline T polish(const Family<T>& f, T a, T ga, T b, T& x, FamilyPoint<T>& p) {
+  const T eps = math::epsilon<T>();
+  const T g = p.dist - f.dp;
+  if (math::fabs(g) <= 64 * eps * (f.p_scale + math::fabs(f.dp) + f.V * p.time)) return 0;
+  const bool want_neg = x > 0;  // the cruise -g / x must not be negative
+  if (x != 0 && (g < 0) == want_neg) return -g / x;
+  const T dir = (ga < 0) == want_neg ? static_cast<T>(-1) : static_cast<T>(1);
+  T step = eps * (math::fabs(x) + eps * f.V);
+  for (int k = 0; k < 48; ++k, step *= 2) {
+    const T xn = math::clamp(x + dir * step, a, b);
+    const FamilyPoint<T> pn = at(f, xn);
+    const T gn = pn.dist - f.dp;
+    if (gn == 0 || (xn != 0 && (gn < 0) == (xn > 0))) {
+      x = xn;
+      p = pn;
+      return gn == 0 ? static_cast<T>(0) : -gn / xn;
+    }
+    if (xn == a || xn == b) break;
+  }
+  return 0;
+}
+
+// The family sampled at -V, V and every breakpoint between, in ascending order.
+template <typename T>
+struct Scan {
+  T x[8];
+  T gap[8];   // D(x) - dp
+  T time[8];  // h(x)
+  usize n;
+};
+
+template <typename T>
+inline void scan(const Family<T>& f, const FamilyPoint<T>& at_lo, const FamilyPoint<T>& at_hi,
+                 Scan<T>& s) {
+  const T V = f.V, reach = f.hold_dv - f.ramp_dv;
+  const T raw[6] = {f.c1, f.v0 + reach, f.v0 - reach, f.vf, f.vf + f.hold_dv, f.vf - f.hold_dv};
+  T pts[6];
   usize n = 0;
-  for_each_candidate(clamped(input), [&](T, T, T time, const Halves<T>&) {
-    if (n < 8) out[n++] = time;
-  });
+  for (usize i = 0; i < 6; ++i)
+    if (raw[i] > -V && raw[i] < V) pts[n++] = raw[i];
+  for (usize i = 1; i < n; ++i)  // insertion sort of at most 6 values
+    for (usize k = i; k > 0 && pts[k] < pts[k - 1]; --k) {
+      const T t = pts[k];
+      pts[k] = pts[k - 1];
+      pts[k - 1] = t;
+    }
+  s.x[0] = -V;
+  s.gap[0] = at_lo.dist - f.dp;
+  s.time[0] = at_lo.time;
+  s.n = 1;
+  for (usize i = 0; i < n; ++i) {
+    if (pts[i] <= s.x[s.n - 1]) continue;
+    const FamilyPoint<T> p = at(f, pts[i]);
+    s.x[s.n] = pts[i];
+    s.gap[s.n] = p.dist - f.dp;
+    s.time[s.n] = p.time;
+    ++s.n;
+  }
+  s.x[s.n] = V;
+  s.gap[s.n] = at_hi.dist - f.dp;
+  s.time[s.n] = at_hi.time;
+  ++s.n;
+}
+
+// Whether the gap changes sign strictly between samples i and i + 1.
+template <typename T>
+inline bool crosses(const Scan<T>& s, usize i) {
+  return s.gap[i] != 0 && s.gap[i + 1] != 0 && (s.gap[i] < 0) != (s.gap[i + 1] < 0);
+}
+
+// The fastest profile of the family for a valid, clamped input; false only if the family's
+// numbers are not finite (limits so far apart that they overflow).
+template <typename T>
+inline bool fastest(const Family<T>& f, Candidate<T>& best) {
+  const T V = f.V;
+  const FamilyPoint<T> p_hi = at(f, V), p_lo = at(f, -V);
+  const T g_hi = p_hi.dist - f.dp, g_lo = p_lo.dist - f.dp;
+  best = Candidate<T>{0, 0, 0};
+  bool found = false;
+  auto offer = [&](T vp, T cruise, T time) {
+    if (!found || time < best.time) best = Candidate<T>{vp, cruise, time};
+    found = true;
+  };
+  // Where the changes alone fall short even at the limit, cruising there is fastest: the
+  // profile is as far ahead as any motion can be at every instant.
+  if (g_hi <= 0) offer(V, -g_hi / V, p_hi.time - g_hi / V);
+  if (g_lo >= 0) offer(-V, g_lo / V, p_lo.time + g_lo / V);
+  if (found) return true;
+
+  // Otherwise D crosses dp between -V and V (g_lo < 0 < g_hi): every piece where it does, in
+  // ascending order of the least time its ends take (h is concave on a piece).
+  Scan<T> s;
+  scan(f, p_lo, p_hi, s);
+  usize order[7];
+  T bound[7];
+  usize np = 0;
+  for (usize i = 0; i + 1 < s.n; ++i) {
+    if (s.gap[i] == 0) offer(s.x[i], static_cast<T>(0), s.time[i]);
+    if (!crosses(s, i)) continue;
+    const T b = math::min(s.time[i], s.time[i + 1]);
+    usize k = np++;
+    for (; k > 0 && bound[k - 1] > b; --k) {
+      bound[k] = bound[k - 1];
+      order[k] = order[k - 1];
+    }
+    bound[k] = b;
+    order[k] = i;
+  }
+  for (usize k = 0; k < np; ++k) {
+    if (found && bound[k] >= best.time) break;
+    const usize i = order[k];
+    T x = distance_root(f, s.x[i], s.gap[i], s.x[i + 1], s.gap[i + 1]);
+    FamilyPoint<T> p = at(f, x);
+    const T cruise = polish(f, s.x[i], s.gap[i], s.x[i + 1], x, p);
+    offer(x, cruise, p.time + cruise);
+  }
+  return found;
+}
+
+// Most candidate durations an axis reports.
+constexpr usize k_max_candidates = 12;
+
+// The durations of the profiles of the family that reach the target (unsorted). A
+// synchronised duration can only be blocked up to one of these (otg.hpp). Unlike fastest(),
+// which needs only the crossings at the breakpoints, this also looks inside every piece, at
+// `k_subdivisions` points: the distance can dip across dp and back within a piece, and the
+// profiles there are the ones that end blocked intervals. Returns the count; 0 for invalid
+// input.
+template <typename T>
+inline usize candidate_durations(const AxisInput<T>& input, T (&out)[k_max_candidates]) {
+  constexpr usize k_subdivisions = 7;
+  if (validate(input) != AxisFault::None) return 0;
+  const Family<T> f = family_of(clamped(input));
+  const T V = f.V;
+  const FamilyPoint<T> p_hi = at(f, V), p_lo = at(f, -V);
+  const T g_hi = p_hi.dist - f.dp, g_lo = p_lo.dist - f.dp;
+  usize n = 0;
+  if (g_hi <= 0) out[n++] = p_hi.time - g_hi / V;
+  if (g_lo >= 0) out[n++] = p_lo.time + g_lo / V;
+  Scan<T> s;
+  scan(f, p_lo, p_hi, s);
+  for (usize i = 0; i + 1 < s.n; ++i) {
+    T x = s.x[i], g = s.gap[i];
+    if (g == 0 && n < k_max_candidates) out[n++] = s.time[i];
+    for (usize k = 1; k <= k_subdivisions + 1; ++k) {
+      const T xn = k <= k_subdivisions
+                       ? s.x[i] + (s.x[i + 1] - s.x[i]) * static_cast<T>(k) /
+                                      static_cast<T>(k_subdivisions + 1)
+                       : s.x[i + 1];
+      const T gn = k <= k_subdivisions ? at(f, xn).dist - f.dp : s.gap[i + 1];
+      if (k <= k_subdivisions && gn == 0 && n < k_max_candidates) {
+        T slope;
+        out[n++] = time_at(f, xn, slope);
+      }
+      if (g != 0 && gn != 0 && (g < 0) != (gn < 0) && n < k_max_candidates) {
+        T slope;
+        out[n++] = time_at(f, distance_root(f, x, g, xn, gn), slope);
+      }
+      x = xn;
+      g = gn;
+    }
+  }
   return n;
+}
+
+// The peak velocity of a profile that takes exactly `duration` (see with_duration()), the
+// one of smaller |vp| where there are two; false if there is none.
+template <typename T>
+inline bool fit_duration(const Family<T>& f, T duration, T& vp) {
+  const T V = f.V, one = 1, eps = math::epsilon<T>();
+  // What fits is decided a few units of rounding generously, so that an axis's own
+  // time-optimal duration (summed from its phases) always fits.
+  const T roomy = duration * (1 + 16 * eps);
+  const T c1 = math::clamp(f.c1, -V, V);
+  const T lo = math::min(c1, f.vf), hi = math::max(c1, f.vf);
+  // The distance covered with the time the changes leave spent cruising at x, less dp. Where
+  // the changes take longer than the duration the "cruise" is negative: that continues the
+  // gap smoothly (D - x h is well conditioned where h is not), so a crossing at an interval's
+  // end, where h grows like a square root, is still bracketed right.
+  auto gap_at = [&](T x, const FamilyPoint<T>& p) {
+    return p.dist + x * (duration - p.time) - f.dp;
+  };
+  const FamilyPoint<T> p_lo = at(f, lo);
+  const FamilyPoint<T> p_hi = hi > lo ? at(f, hi) : p_lo;
+  const bool fit_lo = p_lo.time <= roomy, fit_hi = p_hi.time <= roomy;
+  if (!fit_lo && !fit_hi) return false;
+  // Where the changes' time is largest between the kinks: their peaks are equal there.
+  const T top = math::clamp(c1 <= f.vf ? (f.v0 + f.vf - f.ramp_dv) / 2
+                                       : (f.v0 + f.vf + f.ramp_dv) / 2, lo, hi);
+  T top_slope;
+  const bool merged = !(hi > lo) || time_at(f, top, top_slope) <= roomy;
+  const T g_lo = gap_at(lo, p_lo), g_hi = gap_at(hi, p_hi);
+
+  // A peak is taken only if the profile built on it (its cruise never negative) ends within
+  // rounding of the target.
+  const T tol = 64 * eps * (f.p_scale + math::fabs(f.dp) + V * duration);
+  bool found = false;
+  auto offer = [&](T x) {
+    const FamilyPoint<T> p = at(f, x);
+    const T cruise = duration - p.time;
+    const T miss = p.dist + x * (cruise > 0 ? cruise : static_cast<T>(0)) - f.dp;
+    if (!(math::fabs(miss) <= tol)) return false;
+    if (!found || math::fabs(x) < math::fabs(vp)) vp = x;
+    found = true;
+    return true;
+  };
+  // The end of the interval of fitting peaks, from e (which fits) towards far (dir = sign of
+  // far - e), on a side of e where h is monotone, and the family there. Next to a square-root
+  // end h can jump by more than rounding from one representable peak to the next; the end
+  // returned is one that fits.
+  auto edge = [&](T e, T h_e, T dir, T far, FamilyPoint<T>& p) {
+    p = at(f, far);
+    if (p.time <= roomy) return far;
+    const EndMap<T> map{e, dir, root_end(f, e, dir), far};
+    auto spare = [&](T y, T& d) {
+      T s;
+      const T t = time_at(f, map.x_of(y), s);
+      d = s * map.dx_dy(y);
+      return t - roomy;
+    };
+    T x = map.x_of(math::newton_bracketed(spare, static_cast<T>(0), h_e - roomy, map.y_of(far),
+                                          p.time - roomy, root_tolerance<T>(),
+                                          root_floor(f, map)));
+    T step = eps * (math::fabs(x) + eps * V);
+    for (int k = 0; k < 24; ++k, step *= 2) {
+      p = at(f, x);
+      if (p.time <= roomy) return x;
+      x -= dir * step;
+      if (dir * (x - e) <= 0) break;
+    }
+    p = at(f, e);
+    return e;
+  };
+  // The crossing of the gap on [a, b], where it grows from ga <= 0 to gb >= 0.
+  auto crossing = [&](T a, T ga, T b, T gb) {
+    auto gap = [&](T x, T& d) {
+      const FamilyPoint<T> p = at(f, x);
+      d = p.peaks + (duration - p.time);
+      return gap_at(x, p);
+    };
+    return math::newton_bracketed(gap, a, ga, b, gb, root_tolerance<T>(), eps * eps * V);
+  };
+  // The crossing between e (gap g_e) and the interval's end towards far, if there is one.
+  // Where the interval shrinks to next to nothing the crossing can fall just outside it, the
+  // changes alone taking longer than the duration; then its end, or e, is the profile.
+  auto towards = [&](T e, T h_e, T g_e, T dir, T far) {
+    FamilyPoint<T> p;
+    const T x = edge(e, h_e, dir, far, p);
+    const T g = gap_at(x, p);
+    if (dir * g >= 0 && offer(dir > 0 ? crossing(e, g_e, x, g) : crossing(x, g, e, g_e))) return;
+    if (!offer(x)) offer(e);
+  };
+  if (merged) {  // one interval around [lo, hi]; the gap grows along it
+    if (g_lo > 0)
+      towards(lo, p_lo.time, g_lo, -one, -V);
+    else if (g_hi < 0)
+      towards(hi, p_hi.time, g_hi, one, V);
+    else
+      offer(crossing(lo, g_lo, hi, g_hi));
+  } else {  // an interval around lo and one around hi, apart
+    if (fit_lo) towards(lo, p_lo.time, g_lo, g_lo > 0 ? -one : one, g_lo > 0 ? -V : top);
+    if (fit_hi) towards(hi, p_hi.time, g_hi, g_hi < 0 ? one : -one, g_hi < 0 ? V : top);
+  }
+  return found;
+}
+
+// The profile of a valid, clamped input `in` (family f) that takes `duration`; false if
+// there is none.
+template <typename T>
+inline bool fit_profile(const AxisInput<T>& in, const Family<T>& f, T duration,
+                        AxisProfile<T>& out, T& vp) {
+  if (!fit_duration(f, duration, vp)) return false;
+  const Halves<T> h = halves(f, vp);
+  build(in, h, duration - h.time, out);
+  return true;
 }
 
 }  // namespace detail
@@ -273,39 +516,18 @@ inline AxisResult<T> time_optimal(const AxisInput<T>& input) {
     return r;
   }
   const AxisInput<T> in = detail::clamped(input);
-  bool found = false;
-  T best_time = 0, best_vp = 0, best_cruise = 0;
-  detail::Halves<T> best{};
-  detail::for_each_candidate(in, [&](T vp, T cruise, T time, const detail::Halves<T>& h) {
-    if (!found || time < best_time) {
-      found = true;
-      best_time = time;
-      best_vp = vp;
-      best_cruise = cruise;
-      best = h;
-    }
-  });
-  if (!found) {  // cannot happen for valid input: the gap is continuous and changes sign
+  const detail::Family<T> f = detail::family_of(in);
+  detail::Candidate<T> c;
+  if (!detail::fastest(f, c)) {
     r.status = Status::Infeasible;
     r.fault = AxisFault::NoProfile;
     return r;
   }
-  detail::build(in, best, best_cruise, r.profile);
-  r.peak_velocity = best_vp;
+  detail::build(in, detail::halves(f, c.vp), c.cruise, r.profile);
+  r.peak_velocity = c.vp;
   r.status = Status::Ok;
   return r;
 }
-
-namespace detail {
-
-template <typename T>
-inline T halves_time(const AxisInput<T>& in, T vp) {
-  const T A = in.limits.a_max, J = in.limits.j_max;
-  return velocity_change(in.start.v, in.start.a, vp, A, J).duration +
-         velocity_change(vp, static_cast<T>(0), in.target_v, A, J).duration;
-}
-
-}  // namespace detail
 
 // A profile that takes exactly `duration` seconds (at least the time-optimal one), for
 // synchronising several axes. Returns Infeasible / NoProfile when this duration cannot be met
@@ -314,9 +536,11 @@ inline T halves_time(const AxisInput<T>& in, T vp) {
 //
 // The time the two velocity changes take, h(vp), is concave on each side of its two kinks at
 // c1 = v0 + a0|a0|/(2J) (the peak needing no change from the start) and c2 = vf, and monotone
-// outside [c1, c2]; so the peaks with h(vp) <= duration form at most two intervals, found by
-// bisection. On each, the distance covered in the given time grows with vp, so the gap changes
-// sign at most once. Among the solutions the one with the smaller peak speed is kept.
+// outside [c1, c2]; so the peaks with h(vp) <= duration form at most two intervals, one around
+// each kink. On each, the distance covered in the given time, D + vp (duration - h), grows
+// with vp (its slope is (a_p1 + a_p2) / (2J) plus the cruise time), so it crosses the
+// distance at most once, on the side of the kink its value there points to; only that side's
+// end is solved for. Among the solutions the one with the smaller peak speed is kept.
 template <typename T>
 inline AxisResult<T> with_duration(const AxisInput<T>& input, T duration) {
   AxisResult<T> r{};
@@ -328,75 +552,11 @@ inline AxisResult<T> with_duration(const AxisInput<T>& input, T duration) {
     return r;
   }
   const AxisInput<T> in = detail::clamped(input);
-  const T V = in.limits.v_max, J = in.limits.j_max;
-  const T dp = in.target_p - in.start.p;
-  auto spare = [&](T vp) { return detail::halves_time(in, vp) - duration; };
-  auto gap = [&](T vp) {
-    const detail::Halves<T> h = detail::halves(in, vp);
-    const T cruise = duration - h.time;
-    return h.distance + vp * (cruise > 0 ? cruise : static_cast<T>(0)) - dp;
-  };
-
-  const T c1 = math::clamp(in.start.v + in.start.a * math::fabs(in.start.a) / (2 * J), -V, V);
-  const T c2 = in.target_v;
-  const T lo = math::min(c1, c2), hi = math::max(c1, c2);
-  const T s_lo = spare(lo), s_hi = spare(hi);
-
-  // Valid intervals [x0, x1] (around lo) and [x2, x3] (around hi).
-  T x0 = lo, x1 = lo, x2 = hi, x3 = hi;
-  if (s_lo <= 0) {
-    const T s_v = spare(-V);
-    x0 = s_v <= 0 ? -V : detail::refine_root(spare, -V, s_v, lo, s_lo);
-  }
-  if (s_hi <= 0) {
-    const T s_v = spare(V);
-    x3 = s_v <= 0 ? V : detail::refine_root(spare, hi, s_hi, V, s_v);
-  }
-  if (hi > lo) {
-    // h is largest on [lo, hi] where the two changes' slopes cancel: dh/dvp = 1/|a_p1| -
-    // 1/|a_p2| (each |a_p| the change's peak acceleration, or A when it holds there), i.e.
-    // where the unclamped peaks are equal: J (vp - v0) +- a0^2 / 2 = J (vf - vp).
-    const T a0_term = in.start.a * in.start.a / (2 * J);
-    const T m_raw = c1 <= c2 ? (in.start.v + in.target_v - a0_term) / 2
-                             : (in.start.v + in.target_v + a0_term) / 2;
-    const T m = math::clamp(m_raw, lo, hi), s_m = spare(m);
-    if (s_m <= 0) {
-      x1 = x2 = m;  // one interval [x0, x3]
-    } else {
-      if (s_lo <= 0) x1 = detail::refine_root(spare, lo, s_lo, m, s_m);
-      if (s_hi <= 0) x2 = detail::refine_root(spare, m, s_m, hi, s_hi);
-    }
-  }
-
-  bool found = false;
-  T best_vp = 0;
-  auto search = [&](T a, T b) {
-    const T ga = gap(a), gb = gap(b);
-    T vp;
-    if (ga == 0) {
-      vp = a;
-    } else if (gb == 0) {
-      vp = b;
-    } else if ((ga < 0) != (gb < 0)) {
-      vp = detail::refine_root(gap, a, ga, b, gb);
-    } else {
-      return;
-    }
-    if (!found || math::fabs(vp) < math::fabs(best_vp)) {
-      found = true;
-      best_vp = vp;
-    }
-  };
-  if (s_lo <= 0) search(x0, x1);
-  if (s_hi <= 0) search(x2, x3);
-  if (!found) {
+  if (!detail::fit_profile(in, detail::family_of(in), duration, r.profile, r.peak_velocity)) {
     r.status = Status::Infeasible;
     r.fault = AxisFault::NoProfile;
     return r;
   }
-  const detail::Halves<T> h = detail::halves(in, best_vp);
-  detail::build(in, h, duration - h.time, r.profile);
-  r.peak_velocity = best_vp;
   r.status = Status::Ok;
   return r;
 }

@@ -47,7 +47,10 @@ inline VelocityChange<T> velocity_change(T v_s, T a_s, T v_e, T A, T J) {
     if (hold < 0) hold = 0;
   }
   T up = (ap - as) / J;
-  if (up < 0) up = 0;  // rounding when a_s is already the peak
+  if (up < 0) {  // rounding when a_s is already the peak: ramp down from a_s, to end at zero
+    up = 0;
+    ap = as;
+  }
   c.t[0] = up;
   c.t[1] = hold;
   c.t[2] = ap / J;
