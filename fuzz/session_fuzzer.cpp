@@ -40,11 +40,16 @@ using namespace tendril::protocol;
 template <typename T>
 T value_from(std::uint8_t b) {
   switch (b % 8) {
-    case 0: return std::numeric_limits<T>::quiet_NaN();
-    case 1: return std::numeric_limits<T>::infinity();
-    case 2: return -std::numeric_limits<T>::max();
-    case 3: return std::numeric_limits<T>::denorm_min();
-    default: return static_cast<T>(static_cast<int>(b) - 128) * T(7.25);
+    case 0:
+      return std::numeric_limits<T>::quiet_NaN();
+    case 1:
+      return std::numeric_limits<T>::infinity();
+    case 2:
+      return -std::numeric_limits<T>::max();
+    case 3:
+      return std::numeric_limits<T>::denorm_min();
+    default:
+      return static_cast<T>(static_cast<int>(b) - 128) * T(7.25);
   }
 }
 
@@ -67,9 +72,9 @@ void run(const std::uint8_t* data, std::size_t size) {
   test::FakeDevice<T> dev;
   test::LineSink sink;
   Session<T, test::FakeDevice<T>, test::LineSink> session(dev, sink);
-  const Status answers[] = {Status::Ok,        Status::JointLimit,   Status::QueueFull,
-                            Status::NotAllowed, Status::AlarmLatched, Status::InvalidArgument,
-                            Status::OutOfReach, Status::Ok};
+  const Status answers[] = {
+      Status::Ok,           Status::JointLimit,      Status::QueueFull,  Status::NotAllowed,
+      Status::AlarmLatched, Status::InvalidArgument, Status::OutOfReach, Status::Ok};
   u32 now = 0xfffff000u;  // wraps early
   std::string pending;
   std::size_t realtime_expected = 0;
@@ -86,9 +91,9 @@ void run(const std::uint8_t* data, std::size_t size) {
       const int before = sink.replies();
       const std::size_t first = sink.lines.size();
       if (knob % 3 == 0) {
-        dev.events.push_back(Event<T>{static_cast<EventKind>(knob % 3), answers[b % 8],
-                                      Detail<T>{static_cast<i8>(b % 4), value_from<T>(knob),
-                                                value_from<T>(b)}});
+        dev.events.push_back(
+            Event<T>{static_cast<EventKind>(knob % 3), answers[b % 8],
+                     Detail<T>{static_cast<i8>(b % 4), value_from<T>(knob), value_from<T>(b)}});
       }
       now += 1000u * knob;
       session.tick(now);

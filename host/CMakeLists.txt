@@ -20,6 +20,7 @@ add_library(tendril_host
   src/model_file.cpp
   src/analysis/gnuplot.cpp
   src/analysis/gnuplot_script.cpp
+  src/analysis/hit_or_miss.cpp
   src/analysis/lingxtend_arm.cpp
   src/analysis/lingxtend_workspace_report.cpp
   src/analysis/occupancy.cpp

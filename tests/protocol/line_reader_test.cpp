@@ -70,8 +70,7 @@ TEST(ProtocolLineReader, OverLongLinesAreDiscardedWholeAndReportedOnce) {
   EXPECT_EQ(run(std::string(200, ' ') + "\n"), V{"E:402"}) << "blanks count";
   // Real-time bytes inside still act, and do not count.
   EXPECT_EQ(run(longest + "?\n"), (V{"R:?", "L:" + longest}));
-  EXPECT_EQ(run(std::string(150, 'x') + "!" + std::string(150, 'x') + "\r\n"),
-            (V{"R:!", "E:402"}));
+  EXPECT_EQ(run(std::string(150, 'x') + "!" + std::string(150, 'x') + "\r\n"), (V{"R:!", "E:402"}));
 }
 
 TEST(ProtocolLineReader, BytesThatAreNotPrintableAsciiSpoilTheLine) {
@@ -117,7 +116,7 @@ TEST(ProtocolChecksum, SplitsAndChecksTheText) {
   EXPECT_EQ(c.given, x ^ 1);
 
   for (const std::string& m : std::vector<std::string>{"status*", "status*1", "status*123",
-                                                      "status*G0", "status*0 ", "status* 00"}) {
+                                                       "status*G0", "status*0 ", "status* 00"}) {
     c = check_checksum(m.data(), m.size());
     EXPECT_EQ(c.status, Status::BadChecksum) << m;
     EXPECT_TRUE(c.malformed) << m;

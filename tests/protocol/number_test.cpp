@@ -56,10 +56,11 @@ TYPED_TEST(ProtocolNumber, ReadsDecimalForms) {
     const char* text;
     double value;
   };
-  const Case cases[] = {{"0", 0},          {"-33.70", -33.70}, {"475", 475},     {"+2", 2},
-                        {".5", 0.5},       {"5.", 5},          {"1e3", 1000},    {"1E-3", 1e-3},
-                        {"-1.5e+2", -150}, {"007", 7},         {"0.000125", 1.25e-4},
-                        {"12.345", 12.345}, {"1e-400", 0},     {"0e999999999", 0}};
+  const Case cases[] = {{"0", 0},      {"-33.70", -33.70},    {"475", 475},
+                        {"+2", 2},     {".5", 0.5},           {"5.", 5},
+                        {"1e3", 1000}, {"1E-3", 1e-3},        {"-1.5e+2", -150},
+                        {"007", 7},    {"0.000125", 1.25e-4}, {"12.345", 12.345},
+                        {"1e-400", 0}, {"0e999999999", 0}};
   for (const Case& c : cases) {
     T v = T(-99);
     ASSERT_TRUE(parse<T>(c.text, v)) << c.text;
@@ -73,10 +74,10 @@ TYPED_TEST(ProtocolNumber, ReadsDecimalForms) {
 
 TYPED_TEST(ProtocolNumber, RejectsWhatIsNotAFiniteDecimal) {
   using T = TypeParam;
-  const char* bad[] = {"",     "+",    "-",       ".",     "e5",    "1e",    "1e+",   "1e-",
-                       "nan",  "NaN",  "-nan",    "inf",   "-inf",  "Infinity", "0x10", "0x1p3",
-                       "1.2.3", "1..2", "1e5.5",  "--1",   "+-1",   " 1",    "1 ",    "1f",
-                       "1,5",  "1e309", "-1e309", "1.8e308", "e",   "-.",    ".e1",   "1e1e1"};
+  const char* bad[] = {"",      "+",     "-",      ".",       "e5",   "1e",       "1e+",  "1e-",
+                       "nan",   "NaN",   "-nan",   "inf",     "-inf", "Infinity", "0x10", "0x1p3",
+                       "1.2.3", "1..2",  "1e5.5",  "--1",     "+-1",  " 1",       "1 ",   "1f",
+                       "1,5",   "1e309", "-1e309", "1.8e308", "e",    "-.",       ".e1",  "1e1e1"};
   for (const char* s : bad) {
     T v = T(42);
     EXPECT_FALSE(parse<T>(s, v)) << s;
@@ -246,8 +247,8 @@ TYPED_TEST(ProtocolNumber, FormattedTextReadsBack) {
     T back = 0;
     const std::string f = fixed(v, d);
     ASSERT_TRUE(parse<T>(f, back)) << f;
-    EXPECT_LE(std::abs(back - v), T(0.5) * std::pow(T(10), T(-d)) * (1 + 4 * eps) +
-                                      4 * eps * std::abs(v))
+    EXPECT_LE(std::abs(back - v),
+              T(0.5) * std::pow(T(10), T(-d)) * (1 + 4 * eps) + 4 * eps * std::abs(v))
         << v << " -> " << f;
     const std::string g = significant(v, s);
     ASSERT_TRUE(parse<T>(g, back)) << g;

@@ -31,12 +31,14 @@ ParseResult<T> bad(const std::string& line, Status s, ParseProblem p) {
   return r;
 }
 
-std::string token(const ParseError& e) { return std::string(e.token, e.token_len); }
+std::string token(const ParseError& e) {
+  return std::string(e.token, e.token_len);
+}
 
 TYPED_TEST(ProtocolParser, CommandsWithoutArguments) {
   using T = TypeParam;
   const std::pair<const char*, Verb> cases[] = {
-      {"help", Verb::Help},     {"info", Verb::Info},   {"params", Verb::Params},
+      {"help", Verb::Help},     {"info", Verb::Info},           {"params", Verb::Params},
       {"status", Verb::Status}, {"calibrate", Verb::Calibrate}, {"stop", Verb::Stop},
       {"clear", Verb::Clear},   {"estop", Verb::Estop}};
   for (const auto& [word, verb] : cases) {
@@ -44,8 +46,8 @@ TYPED_TEST(ProtocolParser, CommandsWithoutArguments) {
     EXPECT_EQ(r.verb, verb) << word;
     EXPECT_EQ(r.argc, 0) << word;
     EXPECT_EQ(r.selector, 0) << word;
-    const ParseResult<T> e = bad<T>(std::string(word) + " 1", Status::InvalidArgument,
-                                    ParseProblem::ArgCount);
+    const ParseResult<T> e =
+        bad<T>(std::string(word) + " 1", Status::InvalidArgument, ParseProblem::ArgCount);
     EXPECT_EQ(e.error.given, 1);
     EXPECT_STREQ(e.error.expected.p, "no");
   }
@@ -141,15 +143,22 @@ TYPED_TEST(ProtocolParser, ArgumentCounts) {
     const char* expected;
     int given;
   };
-  const Case cases[] = {{"get", "1", 0},           {"get a b", "1", 2},
-                        {"set a", "2", 1},         {"jog 1", "2 or 3", 1},
-                        {"jog 1 + 5 6", "2 or 3", 4}, {"move 1 2", "3 or 4", 2},
-                        {"move 1 2 3 4 5", "3 or 4", 5}, {"move 1 2 3 4 5 6 7 8 9", "3 or 4", 9},
-                        {"joints", "3 or 4", 0},   {"run", "1 or 2", 0},
+  const Case cases[] = {{"get", "1", 0},
+                        {"get a b", "1", 2},
+                        {"set a", "2", 1},
+                        {"jog 1", "2 or 3", 1},
+                        {"jog 1 + 5 6", "2 or 3", 4},
+                        {"move 1 2", "3 or 4", 2},
+                        {"move 1 2 3 4 5", "3 or 4", 5},
+                        {"move 1 2 3 4 5 6 7 8 9", "3 or 4", 9},
+                        {"joints", "3 or 4", 0},
+                        {"run", "1 or 2", 0},
                         {"run circle", "2 (circle needs a plane)", 1},
                         {"run square xy", "1 (square has no plane)", 2},
-                        {"run circle xy z", "1 or 2", 3}, {"point x", "2", 1},
-                        {"gripper", "1", 0},       {"reduced on off", "1", 2},
+                        {"run circle xy z", "1 or 2", 3},
+                        {"point x", "2", 1},
+                        {"gripper", "1", 0},
+                        {"reduced on off", "1", 2},
                         {"report", "1", 0}};
   for (const Case& c : cases) {
     const ParseResult<T> e = bad<T>(c.line, Status::InvalidArgument, ParseProblem::ArgCount);
@@ -165,11 +174,12 @@ TYPED_TEST(ProtocolParser, NumbersMustBeFiniteDecimals) {
     const char* what;
     const char* tok;
   };
-  const Case cases[] = {{"move 1 nan 3", "Y", "nan"},       {"move inf 2 3", "X", "inf"},
-                        {"move 1 2 3e999", "Z", "3e999"},   {"move 1 2 3 fast", "SPEED_mm_s", "fast"},
-                        {"joints 1 2 x", "T3", "x"},        {"joints 1 2 3 0x10", "SPEED_deg_s", "0x10"},
-                        {"set kp 1,5", "VALUE", "1,5"},     {"point y 1mm", "STEP_mm", "1mm"},
-                        {"jog 1 + -", "DUTY_%", "-"},       {"report ten", "RATE_hz", "ten"}};
+  const Case cases[] = {
+      {"move 1 nan 3", "Y", "nan"},     {"move inf 2 3", "X", "inf"},
+      {"move 1 2 3e999", "Z", "3e999"}, {"move 1 2 3 fast", "SPEED_mm_s", "fast"},
+      {"joints 1 2 x", "T3", "x"},      {"joints 1 2 3 0x10", "SPEED_deg_s", "0x10"},
+      {"set kp 1,5", "VALUE", "1,5"},   {"point y 1mm", "STEP_mm", "1mm"},
+      {"jog 1 + -", "DUTY_%", "-"},     {"report ten", "RATE_hz", "ten"}};
   for (const Case& c : cases) {
     const std::string line = c.line;
     const ParseResult<T> e = bad<T>(line, Status::InvalidArgument, ParseProblem::NotANumber);
@@ -186,19 +196,23 @@ TYPED_TEST(ProtocolParser, ValuesOutsideTheirDomain) {
     const char* expected;
     const char* tok;
   };
-  const Case cases[] = {
-      {"jog 4 +", "MOTOR", "1, 2 or 3", "4"},        {"jog 0 +", "MOTOR", "1, 2 or 3", "0"},
-      {"jog 1.0 +", "MOTOR", "1, 2 or 3", "1.0"},    {"jog 1 up", "direction", "+, - or 0", "up"},
-      {"jog 1 +1", "direction", "+, - or 0", "+1"},  {"jog 1 + 101", "DUTY_%", "in [0, 100]", "101"},
-      {"jog 1 + -1", "DUTY_%", "in [0, 100]", "-1"},
-      {"move 1 2 3 -5", "SPEED_mm_s", "> 0", "-5"},  {"move 1 2 3 0", "SPEED_mm_s", "> 0", "0"},
-      {"joints 1 2 3 -0", "SPEED_deg_s", "> 0", "-0"},
-      {"run triangle", "shape", "circle or square", "triangle"},
-      {"run circle xx", "plane", "xy, xz or yz", "xx"},
-      {"point w 1", "axis", "x, y or z", "w"},       {"gripper half", "state", "open or close", "half"},
-      {"reduced maybe", "mode", "on or off", "maybe"},
-      {"report 101", "RATE_hz", "in [0, 100]", "101"},
-      {"report -1", "RATE_hz", "in [0, 100]", "-1"}};
+  const Case cases[] = {{"jog 4 +", "MOTOR", "1, 2 or 3", "4"},
+                        {"jog 0 +", "MOTOR", "1, 2 or 3", "0"},
+                        {"jog 1.0 +", "MOTOR", "1, 2 or 3", "1.0"},
+                        {"jog 1 up", "direction", "+, - or 0", "up"},
+                        {"jog 1 +1", "direction", "+, - or 0", "+1"},
+                        {"jog 1 + 101", "DUTY_%", "in [0, 100]", "101"},
+                        {"jog 1 + -1", "DUTY_%", "in [0, 100]", "-1"},
+                        {"move 1 2 3 -5", "SPEED_mm_s", "> 0", "-5"},
+                        {"move 1 2 3 0", "SPEED_mm_s", "> 0", "0"},
+                        {"joints 1 2 3 -0", "SPEED_deg_s", "> 0", "-0"},
+                        {"run triangle", "shape", "circle or square", "triangle"},
+                        {"run circle xx", "plane", "xy, xz or yz", "xx"},
+                        {"point w 1", "axis", "x, y or z", "w"},
+                        {"gripper half", "state", "open or close", "half"},
+                        {"reduced maybe", "mode", "on or off", "maybe"},
+                        {"report 101", "RATE_hz", "in [0, 100]", "101"},
+                        {"report -1", "RATE_hz", "in [0, 100]", "-1"}};
   for (const Case& c : cases) {
     const std::string line = c.line;
     const ParseResult<T> e = bad<T>(line, Status::InvalidArgument, ParseProblem::NotInDomain);
@@ -213,7 +227,7 @@ TYPED_TEST(ProtocolParser, NamesThatCannotBeParameters) {
   const std::string longest(k_max_name, 'a');
   EXPECT_STREQ(ok<T>("get " + longest).name, longest.c_str());
   for (const std::string& line : {"get " + longest + "b", std::string("get kp-v"),
-                                 std::string("set k.p 1"), std::string("get \"kp\"")}) {
+                                  std::string("set k.p 1"), std::string("get \"kp\"")}) {
     const ParseResult<T> e = bad<T>(line, Status::UnknownParameter, ParseProblem::BadName);
     EXPECT_STREQ(e.error.what.p, "NAME");
     EXPECT_EQ(token(e.error), line.substr(4, line.find(' ', 4) - 4)) << line;

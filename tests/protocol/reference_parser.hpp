@@ -81,9 +81,9 @@ std::optional<ReferenceRequest> reference_parse(const std::string& raw) {
   }
   if (!cur.empty()) w.push_back(cur);
   if (w.empty()) return std::nullopt;
-  static const char* const words[] = {"help",  "info",  "params", "get",     "set",   "status",
-                                      "calibrate", "jog", "move", "joints", "run", "point",
-                                      "stop",  "gripper", "clear", "report", "estop", "reduced"};
+  static const char* const words[] = {
+      "help",   "info", "params", "get",  "set",     "status", "calibrate", "jog",   "move",
+      "joints", "run",  "point",  "stop", "gripper", "clear",  "report",    "estop", "reduced"};
   const std::string verb = lower(w[0]);
   int v = -1;
   for (int i = 0; i < 18; ++i) {
@@ -100,11 +100,18 @@ std::optional<ReferenceRequest> reference_parse(const std::string& raw) {
     return true;
   };
   switch (r.verb) {
-    case Verb::Help: case Verb::Info: case Verb::Params: case Verb::Status:
-    case Verb::Calibrate: case Verb::Stop: case Verb::Clear: case Verb::Estop:
+    case Verb::Help:
+    case Verb::Info:
+    case Verb::Params:
+    case Verb::Status:
+    case Verb::Calibrate:
+    case Verb::Stop:
+    case Verb::Clear:
+    case Verb::Estop:
       if (argc != 0) return std::nullopt;
       return r;
-    case Verb::Get: case Verb::Set: {
+    case Verb::Get:
+    case Verb::Set: {
       if (argc != (r.verb == Verb::Set ? 2u : 1u)) return std::nullopt;
       const std::string name = lower(w[1]);
       if (name.size() > k_max_name) return std::nullopt;
@@ -126,7 +133,8 @@ std::optional<ReferenceRequest> reference_parse(const std::string& raw) {
       r.direction = w[2] == "+" ? 1 : (w[2] == "-" ? -1 : 0);
       if (argc == 3 && (!num(3) || !(r.args[0] >= 0 && r.args[0] <= 100))) return std::nullopt;
       return r;
-    case Verb::Move: case Verb::Joints:
+    case Verb::Move:
+    case Verb::Joints:
       if (argc < 3 || argc > 4) return std::nullopt;
       for (std::size_t i = 1; i <= argc; ++i) {
         if (!num(i)) return std::nullopt;
@@ -153,7 +161,8 @@ std::optional<ReferenceRequest> reference_parse(const std::string& raw) {
       if (r.selector < 0 || !num(2)) return std::nullopt;
       return r;
     }
-    case Verb::Gripper: case Verb::Reduced: {
+    case Verb::Gripper:
+    case Verb::Reduced: {
       if (argc != 1) return std::nullopt;
       const std::string a = lower(w[1]);
       const bool g = r.verb == Verb::Gripper;
@@ -180,8 +189,7 @@ bool same_number(T got, double want) {
   const T w = static_cast<T>(want);
   const T d = got > w ? got - w : w - got;
   const T mag = w < 0 ? -w : w;
-  return d <= mag * std::numeric_limits<T>::epsilon() ||
-         d <= std::numeric_limits<T>::denorm_min();
+  return d <= mag * std::numeric_limits<T>::epsilon() || d <= std::numeric_limits<T>::denorm_min();
 }
 
 // True for the verbs the session answers itself (the rest go to the controller's handle()).

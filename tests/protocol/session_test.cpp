@@ -66,9 +66,9 @@ TYPED_TEST(ProtocolSession, QueriesAnswerWithDataLinesThenOk) {
   EXPECT_EQ(out, (V{"info arm worm3dof", "info version 0.1.0", "info protocol 1",
                     "info loop_hz 100", "info max_line 96", "info report_max_hz 100", "ok"}));
   out = r.send("params\n");
-  EXPECT_EQ(out, (V{"param kp_v_per_deg 200 V/deg [0, 500]", "param max_speed_mm_s 50 mm/s [1, 120]",
-                    "param filter_s 0.002 s [0, 0.1]", "param encoder_counts 44 - [1, 10000]",
-                    "ok"}));
+  EXPECT_EQ(out,
+            (V{"param kp_v_per_deg 200 V/deg [0, 500]", "param max_speed_mm_s 50 mm/s [1, 120]",
+               "param filter_s 0.002 s [0, 0.1]", "param encoder_counts 44 - [1, 10000]", "ok"}));
   EXPECT_EQ(r.send("get MAX_speed_mm_s\n"), (V{"param max_speed_mm_s 50 mm/s [1, 120]", "ok"}));
   EXPECT_EQ(r.send("get nothing\n"),
             V{"error 406 unknown_parameter: 'nothing' is not a parameter (params lists them)"});
@@ -141,8 +141,9 @@ TYPED_TEST(ProtocolSession, ProtocolErrorsNeverReachTheController) {
        "[SPEED_mm_s])"},
       {"get", "error 100 invalid_argument: get takes 1 argument, 0 given (get NAME)"},
       {"status 1", "error 100 invalid_argument: status takes no arguments, 1 given (status)"},
-      {"run circle", "error 100 invalid_argument: run takes 2 (circle needs a plane) arguments, "
-                     "1 given (run circle xy|xz|yz | square)"},
+      {"run circle",
+       "error 100 invalid_argument: run takes 2 (circle needs a plane) arguments, "
+       "1 given (run circle xy|xz|yz | square)"},
       {"move 1 nan 3", "error 100 invalid_argument: move Y: 'nan' is not a number"},
       {"jog 4 +", "error 100 invalid_argument: jog MOTOR: '4' is not 1, 2 or 3"},
       {"move 1 2 3 -5", "error 100 invalid_argument: move SPEED_mm_s: '-5' is not > 0"},
@@ -151,10 +152,10 @@ TYPED_TEST(ProtocolSession, ProtocolErrorsNeverReachTheController) {
        "error 406 unknown_parameter: get NAME: 'kp-v' is not a parameter (params lists them)"},
       {std::string(k_max_line + 1, 'm'), "error 402 line_too_long: over 96 characters, discarded"},
       {"go\x01", "error 100 invalid_argument: byte 0x01 in column 3 is not printable ASCII"},
-      {"status*" + wrong + "", "error 401 bad_checksum: sent *" + wrong + ", the text's is *" +
-                                   hh},
-      {"status*0", "error 401 bad_checksum: '*' must be followed by two hex digits and the end "
-                   "of the line"},
+      {"status*" + wrong + "", "error 401 bad_checksum: sent *" + wrong + ", the text's is *" + hh},
+      {"status*0",
+       "error 401 bad_checksum: '*' must be followed by two hex digits and the end "
+       "of the line"},
   };
   for (const auto& [line, reply] : cases) {
     const V out = r.send(line + "\n");
@@ -260,12 +261,34 @@ TYPED_TEST(ProtocolSession, EventsAreDrained) {
 
 // A line for the random stream: a valid command, one mangled, or noise.
 std::string random_line(std::mt19937& rng) {
-  static const char* const valid[] = {
-      "help", "info", "params", "get kp_v_per_deg", "get nothing", "set filter_s 0.01",
-      "status", "calibrate", "jog 1 + 50", "jog 3 -", "jog 2 0", "move 475 0 600",
-      "move 1.5 -2e1 .3 20", "joints 0 90 -90", "joints 10 20 30 5", "run circle xy",
-      "run circle yz", "run square", "point x 5", "point z -1.25", "stop", "gripper open",
-      "gripper close", "clear", "report 0", "estop", "reduced on", "reduced off"};
+  static const char* const valid[] = {"help",
+                                      "info",
+                                      "params",
+                                      "get kp_v_per_deg",
+                                      "get nothing",
+                                      "set filter_s 0.01",
+                                      "status",
+                                      "calibrate",
+                                      "jog 1 + 50",
+                                      "jog 3 -",
+                                      "jog 2 0",
+                                      "move 475 0 600",
+                                      "move 1.5 -2e1 .3 20",
+                                      "joints 0 90 -90",
+                                      "joints 10 20 30 5",
+                                      "run circle xy",
+                                      "run circle yz",
+                                      "run square",
+                                      "point x 5",
+                                      "point z -1.25",
+                                      "stop",
+                                      "gripper open",
+                                      "gripper close",
+                                      "clear",
+                                      "report 0",
+                                      "estop",
+                                      "reduced on",
+                                      "reduced off"};
   std::uniform_int_distribution<int> kind(0, 9), pick(0, 27), byte(0, 255), len(0, 120);
   std::string s = valid[pick(rng)];
   const int k = kind(rng);
@@ -278,9 +301,15 @@ std::string random_line(std::mt19937& rng) {
       const char c = byte(rng) < 128 ? " 0123456789.-+eExyzsquarecircle*"[byte(rng) % 32]
                                      : static_cast<char>(byte(rng));
       switch (byte(rng) % 3) {
-        case 0: if (i < s.size()) s[i] = c; break;
-        case 1: s.insert(s.begin() + static_cast<long>(i), c); break;
-        default: if (i < s.size()) s.erase(i, 1); break;
+        case 0:
+          if (i < s.size()) s[i] = c;
+          break;
+        case 1:
+          s.insert(s.begin() + static_cast<long>(i), c);
+          break;
+        default:
+          if (i < s.size()) s.erase(i, 1);
+          break;
       }
     }
     if (byte(rng) % 4 == 0) s = with_checksum(s);
@@ -315,8 +344,8 @@ TYPED_TEST(ProtocolSession, RandomStreamOneReplyPerLineAndNoStrayMotion) {
       }
       const std::string line = pending;
       pending.clear();
-      const bool blank = line.size() <= k_max_line &&
-                         line.find_first_not_of(" \t") == std::string::npos;
+      const bool blank =
+          line.size() <= k_max_line && line.find_first_not_of(" \t") == std::string::npos;
       ASSERT_EQ(r.sink.replies(), replies_before + (blank ? 0 : 1)) << "'" << line << "'";
       if (blank) continue;
       ++lines;

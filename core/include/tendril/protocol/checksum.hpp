@@ -12,8 +12,8 @@
 // without a checksum they go back to plain text (session.hpp keeps that switch).
 #pragma once
 
-#include "tendril/protocol/text.hpp"
 #include "tendril/port/types.hpp"
+#include "tendril/protocol/text.hpp"
 #include "tendril/status.hpp"
 
 namespace tendril {
@@ -21,12 +21,12 @@ namespace protocol {
 
 // What check_checksum() found on a line.
 struct ChecksumCheck {
-  Status status;    // Ok, or BadChecksum
-  bool present;     // the line had a '*'
-  bool malformed;   // '*' not followed by exactly two hexadecimal digits
-  usize text_len;   // characters of the line before the '*' (all of it when none)
-  u8 given;         // HH as sent (when well formed)
-  u8 computed;      // XOR of the text
+  Status status;   // Ok, or BadChecksum
+  bool present;    // the line had a '*'
+  bool malformed;  // '*' not followed by exactly two hexadecimal digits
+  usize text_len;  // characters of the line before the '*' (all of it when none)
+  u8 given;        // HH as sent (when well formed)
+  u8 computed;     // XOR of the text
 };
 
 // Value of a hexadecimal digit, or 16 if c is not one.

@@ -30,37 +30,45 @@ constexpr usize k_command_count = 18;
 inline const CommandSpec& command_spec(usize i) {
   static const CommandSpec table[k_command_count]
       __attribute__((section(".progmem.data.tendril_commands"))) = {
-      {"help", "", "list the commands"},
-      {"info", "", "arm, firmware version, protocol, loop rate"},
-      {"params", "", "every parameter: value, unit, range"},
-      {"get", "NAME", "one parameter"},
-      {"set", "NAME VALUE", "change a parameter (applied and stored)"},
-      {"status", "", "one status report"},
-      {"calibrate", "", "reset the encoders: arm at the calibration posture"},
-      {"jog", "MOTOR +|-|0 [DUTY_%]", "turn one drive motor (0 stops it)"},
-      {"move", "X Y Z [SPEED_mm_s]", "straight line to a Cartesian target (mm)"},
-      {"joints", "T1 T2 T3 [SPEED_deg_s]", "synchronised joint move (deg)"},
-      {"run", "circle xy|xz|yz | square", "follow a stored tracking trajectory"},
-      {"point", "x|y|z STEP_mm", "point mode: step the target along an axis"},
-      {"stop", "", "controlled stop, queue cleared"},
-      {"gripper", "open|close", "open or close the gripper"},
-      {"clear", "", "acknowledge and clear a latched alarm"},
-      {"report", "RATE_hz", "push status reports at 0..100 Hz (0: off)"},
-      {"estop", "", "emergency stop: outputs off, alarm latched"},
-      {"reduced", "on|off", "reduced-speed mode"},
-  };
+          {"help", "", "list the commands"},
+          {"info", "", "arm, firmware version, protocol, loop rate"},
+          {"params", "", "every parameter: value, unit, range"},
+          {"get", "NAME", "one parameter"},
+          {"set", "NAME VALUE", "change a parameter (applied and stored)"},
+          {"status", "", "one status report"},
+          {"calibrate", "", "reset the encoders: arm at the calibration posture"},
+          {"jog", "MOTOR +|-|0 [DUTY_%]", "turn one drive motor (0 stops it)"},
+          {"move", "X Y Z [SPEED_mm_s]", "straight line to a Cartesian target (mm)"},
+          {"joints", "T1 T2 T3 [SPEED_deg_s]", "synchronised joint move (deg)"},
+          {"run", "circle xy|xz|yz | square", "follow a stored tracking trajectory"},
+          {"point", "x|y|z STEP_mm", "point mode: step the target along an axis"},
+          {"stop", "", "controlled stop, queue cleared"},
+          {"gripper", "open|close", "open or close the gripper"},
+          {"clear", "", "acknowledge and clear a latched alarm"},
+          {"report", "RATE_hz", "push status reports at 0..100 Hz (0: off)"},
+          {"estop", "", "emergency stop: outputs off, alarm latched"},
+          {"reduced", "on|off", "reduced-speed mode"},
+      };
   return table[i < k_command_count ? i : 0];
 }
 
 // The word of command i, e.g. "move".
-inline FlashText command_word(usize i) { return FlashText{command_spec(i).word}; }
+inline FlashText command_word(usize i) {
+  return FlashText{command_spec(i).word};
+}
 // Its arguments as `help` shows them, e.g. "X Y Z [SPEED_mm_s]" ("" for none).
-inline FlashText command_args(usize i) { return FlashText{command_spec(i).args}; }
+inline FlashText command_args(usize i) {
+  return FlashText{command_spec(i).args};
+}
 // What it does.
-inline FlashText command_text(usize i) { return FlashText{command_spec(i).text}; }
+inline FlashText command_text(usize i) {
+  return FlashText{command_spec(i).text};
+}
 
 // The word of a verb, e.g. "move".
-inline FlashText verb_word(Verb v) { return command_word(static_cast<usize>(v)); }
+inline FlashText verb_word(Verb v) {
+  return command_word(static_cast<usize>(v));
+}
 
 // True for the verbs that make the arm move or change what drives it: the ones a line must
 // parse as exactly to reach the controller's motion paths.
@@ -75,11 +83,11 @@ constexpr usize k_realtime_help_count = 4;
 inline const CommandSpec& realtime_help(usize i) {
   static const CommandSpec table[k_realtime_help_count]
       __attribute__((section(".progmem.data.tendril_realtime_help"))) = {
-      {"?", "", "status report now (real-time byte)"},
-      {"!", "", "feed hold: stop along the path and hold (real-time)"},
-      {"~", "", "resume after a feed hold (real-time)"},
-      {"ctrl-x", "", "emergency stop, byte 0x18 (real-time)"},
-  };
+          {"?", "", "status report now (real-time byte)"},
+          {"!", "", "feed hold: stop along the path and hold (real-time)"},
+          {"~", "", "resume after a feed hold (real-time)"},
+          {"ctrl-x", "", "emergency stop, byte 0x18 (real-time)"},
+      };
   return table[i < k_realtime_help_count ? i : 0];
 }
 

@@ -5,25 +5,21 @@
 // and the limit with their units. What index, value and limit mean is fixed per code here and
 // in docs/protocol.md ("Error messages"): the controller fills Detail to match.
 //   code                 index        value / limit                 example
-//   100 invalid_argument argument no. value / limit (0: none)      move argument 4: 0.5 not accepted
-//   101 constraint       joint        deg / required deg            J4 12.00 deg, required 10.00 deg
-//   200 out_of_reach     -            mm needed / mm the links span target 812.30 mm from the shoulder, links reach 760.00 mm
-//   201 joint_limit      joint        deg / the bound passed, deg   J3 -33.70 deg above its upper limit -35.00 deg
-//   202 singular         joint (0: endpoint)  distance deg (mm) / least deg (mm)
-//   300 infeasible       axis (0: endpoint)   deg/s (mm/s) needed / allowed (both 0: unknown)
-//   403 queue_full       -            - / queue capacity            queue holds 8 motions
-//   510 soft_limit       joint        deg / the bound passed, deg
-//   511 speed_limit      axis (0: endpoint)   deg/s (mm/s) / limit
-//   512 following_error  axis         lag deg / limit deg
-//   513 stall            motor        drive duty % / threshold %
-//   514 collision        motor        effort departure V / limit V
-//   515 link_timeout     -            silence ms / limit ms
-//   517 params_version   -            stored version / expected version (integers)
-//   518 encoder_impl.    motor        jump counts / most possible counts
-//   519 loop_overrun     -            cycle ms / deadline ms
-//   600 servo_timeout    servo        silence ms / limit ms
-//   601 servo_fault      servo        fault flags (integer) / -
-//   602 bus_overload     -            frames/s / frames/s the bus carries
+//   100 invalid_argument argument no. value / limit (0: none)      move argument 4: 0.5 not
+//   accepted 101 constraint       joint        deg / required deg            J4 12.00 deg,
+//   required 10.00 deg 200 out_of_reach     -            mm needed / mm the links span target
+//   812.30 mm from the shoulder, links reach 760.00 mm 201 joint_limit      joint        deg / the
+//   bound passed, deg   J3 -33.70 deg above its upper limit -35.00 deg 202 singular         joint
+//   (0: endpoint)  distance deg (mm) / least deg (mm) 300 infeasible       axis (0: endpoint) deg/s
+//   (mm/s) needed / allowed (both 0: unknown) 403 queue_full       -            - / queue capacity
+//   queue holds 8 motions 510 soft_limit       joint        deg / the bound passed, deg 511
+//   speed_limit      axis (0: endpoint)   deg/s (mm/s) / limit 512 following_error  axis lag deg /
+//   limit deg 513 stall            motor        drive duty % / threshold % 514 collision motor
+//   effort departure V / limit V 515 link_timeout     -            silence ms / limit ms 517
+//   params_version   -            stored version / expected version (integers) 518 encoder_impl.
+//   motor        jump counts / most possible counts 519 loop_overrun     -            cycle ms /
+//   deadline ms 600 servo_timeout    servo        silence ms / limit ms 601 servo_fault      servo
+//   fault flags (integer) / - 602 bus_overload     -            frames/s / frames/s the bus carries
 //   603 malformed_frame  servo        - / -
 // The request's context (its command, a parameter's name and range, the controller's state,
 // the latched alarm) completes the codes whose Detail carries nothing (100 on set, 404, 405,
@@ -46,14 +42,14 @@ constexpr u8 k_value_decimals = 2;
 // What a reply's message may draw on besides the Detail.
 template <typename T>
 struct ErrorContext {
-  bool has_request;          // the failure answers a parsed request (not an alarm event)
-  Verb verb;                 // its command
-  const char* name;          // get/set: the parameter's name ("" otherwise)
-  bool has_param;            // set: `param` holds the parameter's unit and range
+  bool has_request;  // the failure answers a parsed request (not an alarm event)
+  Verb verb;         // its command
+  const char* name;  // get/set: the parameter's name ("" otherwise)
+  bool has_param;    // set: `param` holds the parameter's unit and range
   ParamInfo<T> param;
-  T value;                   // set: the value sent
-  State state;               // the controller's state when it answered
-  Status latched;            // the latched alarm, Ok if none
+  T value;         // set: the value sent
+  State state;     // the controller's state when it answered
+  Status latched;  // the latched alarm, Ok if none
 };
 
 // The lower-case word of a state, as status reports show it ("uncalibrated", "idle", ...).

@@ -265,8 +265,7 @@ constexpr usize k_help_lines = k_command_count + k_realtime_help_count;
 // help WORD [ARGS]: DESCRIPTION, for line i < k_help_lines.
 template <usize C>
 void format_help(LineBuffer<C>& b, usize i) {
-  const CommandSpec& c =
-      i < k_command_count ? command_spec(i) : realtime_help(i - k_command_count);
+  const CommandSpec& c = i < k_command_count ? command_spec(i) : realtime_help(i - k_command_count);
   b.clear();
   b.put(texts().help);
   b.put(FlashText{c.word});

@@ -86,7 +86,9 @@ inline R scale10(R x, i32 k) {
   return k >= 0 ? x * pow10_of<R>(static_cast<u16>(k)) : x / pow10_of<R>(static_cast<u16>(-k));
 }
 
-inline bool is_digit(char c) { return c >= '0' && c <= '9'; }
+inline bool is_digit(char c) {
+  return c >= '0' && c <= '9';
+}
 
 // Parses the n characters at s as a decimal number into out. Returns false (out untouched) for
 // anything but a complete, finite decimal number (see the top of this file).
@@ -102,8 +104,8 @@ bool parse_number(const char* s, usize n, T& out) {
     ++i;
   }
   M m = 0;
-  int digits = 0;   // significant digits held in m
-  i32 exp10 = 0;    // the value is m * 10^exp10
+  int digits = 0;  // significant digits held in m
+  i32 exp10 = 0;   // the value is m * 10^exp10
   bool any = false;
   for (; i < n && is_digit(s[i]); ++i) {
     any = true;
@@ -144,8 +146,8 @@ bool parse_number(const char* s, usize n, T& out) {
   if (m != 0) {
     // m has `digits` digits, so the value lies in [10^(digits-1+exp10), 10^(digits+exp10)).
     const i32 top = digits - 1 + exp10;
-    if (top > max_exp10<R>()) return false;  // overflow
-    if (top >= -2 * max_exp10<R>()) {        // else below every subnormal: 0
+    if (top > max_exp10<R>()) return false;            // overflow
+    if (top >= -2 * max_exp10<R>()) {                  // else below every subnormal: 0
       const i32 exact_pow = sizeof(R) >= 8 ? 22 : 10;  // 10^k exact in R up to here
       const M exact_int = static_cast<M>(1) << (sizeof(R) >= 8 ? 53 : 24);
       if (m <= exact_int && exp10 <= exact_pow && exp10 >= -exact_pow) {
@@ -176,7 +178,6 @@ bool parse_number(const char* s, T& out) {
   while (s[n] != '\0') ++n;
   return parse_number(s, n, out);
 }
-
 
 // Writes the decimal digits of n into out (at least min_digits, zero-padded on the left);
 // returns their count. out must hold 20 characters.

@@ -39,14 +39,14 @@ enum class ParseProblem : u8 {
 
 struct ParseError {
   ParseProblem problem;
-  Verb verb;             // the command, unless NoCommand/UnknownVerb
-  FlashText what;        // the argument's name ("MOTOR", "SPEED_mm_s"), "" for the command
-  FlashText expected;    // ArgCount: the counts allowed ("3 or 4"); NotInDomain: what is
-                         // allowed ("1, 2 or 3", "> 0"); otherwise ""
-                         // (both in program memory: texts.hpp)
-  const char* token;     // the offending word as sent (not NUL-terminated)
+  Verb verb;           // the command, unless NoCommand/UnknownVerb
+  FlashText what;      // the argument's name ("MOTOR", "SPEED_mm_s"), "" for the command
+  FlashText expected;  // ArgCount: the counts allowed ("3 or 4"); NotInDomain: what is
+                       // allowed ("1, 2 or 3", "> 0"); otherwise ""
+                       // (both in program memory: texts.hpp)
+  const char* token;   // the offending word as sent (not NUL-terminated)
   u8 token_len;
-  u8 given;              // ArgCount: the number of arguments given
+  u8 given;  // ArgCount: the number of arguments given
 };
 
 template <typename T>
@@ -107,8 +107,8 @@ ParseResult<T> parse_request(const char* text, usize n) {
   ParseResult<T> r{};
   r.status = Status::Ok;
   const Texts& x = texts();
-  r.error = ParseError{ParseProblem::None, Verb::Help, FlashText{x.empty.c},
-                       FlashText{x.empty.c}, text, 0, 0};
+  r.error = ParseError{
+      ParseProblem::None, Verb::Help, FlashText{x.empty.c}, FlashText{x.empty.c}, text, 0, 0};
   Request<T>& q = r.request;
   q.verb = Verb::Help;
   // Split into words.
@@ -263,8 +263,8 @@ ParseResult<T> parse_request(const char* text, usize n) {
       const int which = parse_detail::match_word(a[0], gripper ? x.grip : x.onoff);
       if (which < 0) {
         return failure(r, Status::InvalidArgument, ParseProblem::NotInDomain,
-                       gripper ? x.arg_state : x.arg_mode,
-                       gripper ? x.allow_grip : x.allow_onoff, a[0]);
+                       gripper ? x.arg_state : x.arg_mode, gripper ? x.allow_grip : x.allow_onoff,
+                       a[0]);
       }
       q.selector = static_cast<u8>(which);  // 1 open/on, 0 close/off
       return r;

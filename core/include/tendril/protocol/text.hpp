@@ -12,8 +12,8 @@
 // reaches.
 #pragma once
 
-#include "tendril/protocol/number.hpp"
 #include "tendril/port/types.hpp"
+#include "tendril/protocol/number.hpp"
 
 namespace tendril {
 namespace protocol {
@@ -43,8 +43,12 @@ inline char flash_char(const char* p) {
 #endif
 }
 
-inline bool is_blank(char c) { return c == ' ' || c == '\t'; }
-inline char to_lower(char c) { return c >= 'A' && c <= 'Z' ? static_cast<char>(c - 'A' + 'a') : c; }
+inline bool is_blank(char c) {
+  return c == ' ' || c == '\t';
+}
+inline char to_lower(char c) {
+  return c >= 'A' && c <= 'Z' ? static_cast<char>(c - 'A' + 'a') : c;
+}
 
 // Length of a NUL-terminated string.
 inline usize text_length(const char* s) {
@@ -73,7 +77,9 @@ inline bool equals_word(const char* s, usize n, FlashText word) {
 }
 
 // True if the string in program memory is empty.
-inline bool is_empty(FlashText t) { return flash_char(t.p) == '\0'; }
+inline bool is_empty(FlashText t) {
+  return flash_char(t.p) == '\0';
+}
 
 // Upper-case hexadecimal digit of the low four bits.
 inline char hex_digit(u8 v) {
