@@ -76,17 +76,22 @@ struct AxisPlan {
   Family<T> family;
 };
 
-// Fits every axis but `exempt` to `duration`; false if one cannot meet it.
+// Fits every axis but `exempt` to `duration`; false if one cannot meet it. With `blocked`,
+// every axis is tried and those that cannot are marked there.
 template <typename T, usize N>
 inline bool fit_all(const AxisPlan<T> (&plan)[N], T duration, usize exempt,
-                    Trajectory<T, N>& out) {
+                    Trajectory<T, N>& out, bool* blocked = nullptr) {
+  bool all = true;
   for (usize i = 0; i < N; ++i) {
     T vp;
-    if (i != exempt && !fit_profile(plan[i].input, plan[i].family, duration, out.axis[i], vp))
-      return false;
+    if (i == exempt || fit_profile(plan[i].input, plan[i].family, duration, out.axis[i], vp))
+      continue;
+    all = false;
+    if (!blocked) return false;
+    blocked[i] = true;
   }
   out.duration = duration;
-  return true;
+  return all;
 }
 
 }  // namespace detail
@@ -123,29 +128,38 @@ inline CalculationError calculate(const Input<T, N>& in, Trajectory<T, N>& out) 
 
   // Synchronise. Usually every other axis can take the slowest one's duration. An axis that
   // starts or ends moving may have that duration blocked; a blocked interval of durations can
-  // only end at the duration of another profile of that axis's family (scurve.hpp), so those
-  // are tried in ascending order. Should none fit (rounding at an interval's end), longer
-  // durations are searched, doubling the extension, then bisected back.
+  // only end at the duration of another profile of that axis's family (scurve.hpp). So the
+  // durations of the profiles of every axis found blocked so far are tried in ascending
+  // order, the axes blocked at each adding theirs. Should none fit (crossings of the distance
+  // too close together to be told apart), longer durations are searched, doubling the
+  // extension, then bisected back.
   const T t_opt = out.duration;
-  if (detail::fit_all(plan, t_opt, slowest, out)) return CalculationError{Status::Ok, 0, AxisFault::None};
+  bool blocked[N] = {};
+  if (detail::fit_all(plan, t_opt, slowest, out, blocked))
+    return CalculationError{Status::Ok, 0, AxisFault::None};
   T cands[detail::k_max_candidates * N];
   usize nc = 0;
-  for (usize i = 0; i < N; ++i) {
-    T c[detail::k_max_candidates];
-    const usize k = detail::candidate_durations(detail::axis_input(in, i), c);
-    for (usize j = 0; j < k; ++j)
-      if (c[j] > t_opt) cands[nc++] = c[j];
-  }
-  for (usize i = 1; i < nc; ++i)
-    for (usize k = i; k > 0 && cands[k] < cands[k - 1]; --k) {
-      const T t = cands[k];
-      cands[k] = cands[k - 1];
-      cands[k - 1] = t;
-    }
+  bool listed[N] = {};
   const T nudge = static_cast<T>(1) + static_cast<T>(64) * math::epsilon<T>();
-  for (usize i = 0; i < nc; ++i)  // N: no axis is exempt any more
-    if (detail::fit_all(plan, cands[i] * nudge, N, out))
+  T t = t_opt;
+  for (usize tries = 0; tries <= detail::k_max_candidates * N; ++tries) {
+    for (usize i = 0; i < N; ++i) {
+      if (!blocked[i] || listed[i]) continue;
+      listed[i] = true;
+      T c[detail::k_max_candidates];
+      const usize k = detail::candidate_durations(detail::axis_input(in, i), c);
+      for (usize j = 0; j < k; ++j)
+        if (c[j] > t) cands[nc++] = c[j];
+    }
+    usize next = nc;  // the shortest candidate after t
+    for (usize j = 0; j < nc; ++j)
+      if (cands[j] > t && (next == nc || cands[j] < cands[next])) next = j;
+    if (next == nc) break;
+    t = cands[next];
+    for (usize i = 0; i < N; ++i) blocked[i] = false;
+    if (detail::fit_all(plan, t * nudge, N, out, blocked))  // N: no axis is exempt any more
       return CalculationError{Status::Ok, 0, AxisFault::None};
+  }
   T lo = t_opt, hi = t_opt;
   T step = t_opt * static_cast<T>(1e-6) + static_cast<T>(1e-9f);
   bool ok = false;

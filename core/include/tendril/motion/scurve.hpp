@@ -351,10 +351,12 @@ constexpr usize k_max_candidates = 12;
 
 // The durations of the profiles of the family that reach the target (unsorted). A
 // synchronised duration can only be blocked up to one of these (otg.hpp). Unlike fastest(),
-// which needs only the crossings at the breakpoints, this also looks inside every piece, at
-// `k_subdivisions` points: the distance can dip across dp and back within a piece, and the
-// profiles there are the ones that end blocked intervals. Returns the count; 0 for invalid
-// input.
+// which needs only the crossings at the breakpoints, this also looks inside every piece: the
+// distance can dip across dp and back within a piece, and the profiles there are the ones
+// that end blocked intervals. Each piece is sampled at `k_subdivisions` points; between two
+// samples on the same side of dp where the slope of D turns towards dp, the turning point is
+// bisected and, if it lies beyond dp, the two crossings on either side of it are solved.
+// Returns the count; 0 for invalid input.
 template <typename T>
 inline usize candidate_durations(const AxisInput<T>& input, T (&out)[k_max_candidates]) {
   constexpr usize k_subdivisions = 7;
@@ -364,29 +366,66 @@ inline usize candidate_durations(const AxisInput<T>& input, T (&out)[k_max_candi
   const FamilyPoint<T> p_hi = at(f, V), p_lo = at(f, -V);
   const T g_hi = p_hi.dist - f.dp, g_lo = p_lo.dist - f.dp;
   usize n = 0;
-  if (g_hi <= 0) out[n++] = p_hi.time - g_hi / V;
-  if (g_lo >= 0) out[n++] = p_lo.time + g_lo / V;
+  auto add = [&](T x) {
+    T slope;
+    if (n < k_max_candidates) out[n++] = time_at(f, x, slope);
+  };
+  if (g_hi <= 0 && n < k_max_candidates) out[n++] = p_hi.time - g_hi / V;
+  if (g_lo >= 0 && n < k_max_candidates) out[n++] = p_lo.time + g_lo / V;
+  // D' at x, taken a little inside the piece [a, b] where x is a square-root end (only its
+  // sign is used).
+  auto d_slope = [&](T x, T a, T b) {
+    if (root_end(f, x, x == a ? static_cast<T>(1) : static_cast<T>(-1)))
+      x = x == a ? a + (b - a) / 1048576 : b - (b - a) / 1048576;
+    const FamilyPoint<T> p = at(f, x);
+    return x * p.slope + p.peaks;
+  };
   Scan<T> s;
   scan(f, p_lo, p_hi, s);
   for (usize i = 0; i + 1 < s.n; ++i) {
-    T x = s.x[i], g = s.gap[i];
-    if (g == 0 && n < k_max_candidates) out[n++] = s.time[i];
+    const T a = s.x[i], b = s.x[i + 1];
+    T x = a, g = s.gap[i], d = d_slope(a, a, b);
+    if (g == 0) add(a);
     for (usize k = 1; k <= k_subdivisions + 1; ++k) {
-      const T xn = k <= k_subdivisions
-                       ? s.x[i] + (s.x[i + 1] - s.x[i]) * static_cast<T>(k) /
-                                      static_cast<T>(k_subdivisions + 1)
-                       : s.x[i + 1];
-      const T gn = k <= k_subdivisions ? at(f, xn).dist - f.dp : s.gap[i + 1];
-      if (k <= k_subdivisions && gn == 0 && n < k_max_candidates) {
-        T slope;
-        out[n++] = time_at(f, xn, slope);
+      const bool last = k == k_subdivisions + 1;
+      const T xn = last ? b
+                        : a + (b - a) * static_cast<T>(k) / static_cast<T>(k_subdivisions + 1);
+      T gn, dn;
+      if (last) {
+        gn = s.gap[i + 1];
+        dn = d_slope(b, a, b);
+      } else {
+        const FamilyPoint<T> p = at(f, xn);
+        gn = p.dist - f.dp;
+        dn = xn * p.slope + p.peaks;
       }
-      if (g != 0 && gn != 0 && (g < 0) != (gn < 0) && n < k_max_candidates) {
-        T slope;
-        out[n++] = time_at(f, distance_root(f, x, g, xn, gn), slope);
+      if (!last && gn == 0) add(xn);
+      if (g != 0 && gn != 0 && (g < 0) != (gn < 0)) {
+        add(distance_root(f, x, g, xn, gn));
+      } else if (g != 0 && gn != 0 && (g > 0 ? d < 0 && dn > 0 : d > 0 && dn < 0)) {
+        // D turns back towards dp between x and xn: bisect the turning point, to a millionth
+        // of the interval (D is flat there, so its value is then known far more closely).
+        T lo = x, hi = xn;
+        for (int it = 0; it < 20; ++it) {
+          const T mid = lo + (hi - lo) / 2;
+          if (!(mid > lo && mid < hi)) break;
+          const FamilyPoint<T> p = at(f, mid);
+          if ((mid * p.slope + p.peaks < 0) == (d < 0))
+            lo = mid;
+          else
+            hi = mid;
+        }
+        const T xm = lo + (hi - lo) / 2, gm = at(f, xm).dist - f.dp;
+        if (gm == 0) {
+          add(xm);
+        } else if ((gm < 0) != (g < 0)) {
+          add(distance_root(f, x, g, xm, gm));
+          add(distance_root(f, xm, gm, xn, gn));
+        }
       }
       x = xn;
       g = gn;
+      d = dn;
     }
   }
   return n;
