@@ -121,6 +121,16 @@ Json estimate_json(const an::MonteCarloEstimate& e) {
   return j;
 }
 
+Json hit_or_miss_json(const an::HitOrMissEstimate& e, const char* box_key) {
+  Json j = Json::object();
+  j["estimate"] = json_number(e.estimate);
+  j["sigma"] = json_number(e.sigma);
+  j["points"] = e.points;
+  j["hits"] = e.hits;
+  j[box_key] = json_number(e.box_measure);
+  return j;
+}
+
 // "v +- u" with u to two significant digits and v to the same decimal place.
 std::string pm(double v, double u) {
   const int decimals =
@@ -178,12 +188,24 @@ Output run_workspace(const AnalyzeState& st, const Arm& arm, const an::Arm& a,
   const char* axis[3] = {"x", "y", "z"};
   for (int i = 0; i < 3; ++i) env[axis[i]] = interval_json(r.envelope_m[i], k_mm_per_m);
   j["envelope_mm"] = env;
+  const bool rail = r.reach_from == an::ReachFrom::RailLine;
   j["max_horizontal_radius_mm"] = json_number(r.max_horizontal_radius_m * k_mm_per_m);
+  j["max_horizontal_reach_mm"] = json_number(r.max_reach_m() * k_mm_per_m);
+  j["horizontal_reach_from"] = rail ? "rail_line" : "base_axis";
   j["volume_m3"] = r.has_volume_density ? estimate_json(r.volume_m3) : Json(nullptr);
+  j["volume_hit_or_miss_m3"] =
+      r.has_membership ? hit_or_miss_json(r.volume_hit_or_miss, "box_m3") : Json(nullptr);
   j["volume_voxels_m3"] = occupancy_json(r.voxels, r.voxels_coarse, "voxel");
+  j["section_plane"] = r.has_section ? Json(a.workspace().section_description()) : Json(nullptr);
   j["section_area_m2"] = r.has_section_density ? estimate_json(r.section_area_m2) : Json(nullptr);
+  j["section_area_hit_or_miss_m2"] = r.has_membership && r.has_section
+                                         ? hit_or_miss_json(r.section_hit_or_miss, "box_m2")
+                                         : Json(nullptr);
   j["section_area_pixels_m2"] =
       r.has_section ? occupancy_json(r.pixels, r.pixels_coarse, "pixel") : Json(nullptr);
+  j["membership_check"] =
+      r.has_membership ? Json{{"checked", r.membership_checked}, {"misses", r.membership_misses}}
+                       : Json(nullptr);
   j["outside_grid"] = r.outside_grid;
   j["out_dir"] = dir.string();
   j["files"] = ctx.files;
@@ -195,19 +217,56 @@ Output run_workspace(const AnalyzeState& st, const Arm& arm, const an::Arm& a,
   for (int i = 0; i < 3; ++i)
     t.numbers(std::string("envelope ") + axis[i] + " min max",
               {r.envelope_m[i].min * k_mm_per_m, r.envelope_m[i].max * k_mm_per_m}, 3, "mm");
-  t.numbers("max horizontal radius", {r.max_horizontal_radius_m * k_mm_per_m}, 3, "mm");
-  if (r.has_volume_density)
+  if (rail) {
+    t.numbers("reach from the rail line", {r.max_abs_y_m * k_mm_per_m}, 3,
+              "mm (largest |y|: across the rail, from its line, the x axis of frame A)");
+    t.numbers("radius about frame A", {r.max_horizontal_radius_m * k_mm_per_m}, 3,
+              "mm (largest sqrt(x^2 + y^2): about the vertical through A, the rail's start)");
+  } else {
+    t.numbers("max horizontal radius", {r.max_horizontal_radius_m * k_mm_per_m}, 3, "mm");
+  }
+  // The estimate of stated standard error that the voxels and pixels are checked against.
+  double v_ref = 0, v_sigma = -1, a_ref = 0, a_sigma = -1;
+  if (r.has_volume_density) {
     t.field("volume",
             pm(r.volume_m3.estimate, r.volume_m3.sigma) + " m^3 (change of variables, 1 sigma)");
+    v_ref = r.volume_m3.estimate;
+    v_sigma = r.volume_m3.sigma;
+  } else if (r.has_membership) {
+    const an::HitOrMissEstimate& v = r.volume_hit_or_miss;
+    t.field("volume", pm(v.estimate, v.sigma) + " m^3 (hit or miss: " + std::to_string(v.points) +
+                          " points tested by IK, 1 sigma)");
+    v_ref = v.estimate;
+    v_sigma = v.sigma;
+  }
+  const std::string vc = an::occupancy_caveat(r.voxels, v_ref, v_sigma);
   t.field("volume, voxels", pm(r.voxels.estimate, r.voxels.bound) + " m^3 (" +
-                                fixed(r.voxels.cell_m * k_mm_per_m, 2) + " mm voxels, bound)");
-  if (r.has_section_density)
+                                fixed(r.voxels.cell_m * k_mm_per_m, 2) + " mm voxels, bound" +
+                                (vc.empty() ? "" : "; " + vc) + ")");
+  if (r.has_section_density) {
     t.field("section area", pm(r.section_area_m2.estimate, r.section_area_m2.sigma) +
                                 " m^2 (change of variables, 1 sigma)");
-  if (r.has_section)
+    a_ref = r.section_area_m2.estimate;
+    a_sigma = r.section_area_m2.sigma;
+  } else if (r.has_section && r.has_membership) {
+    const an::HitOrMissEstimate& s = r.section_hit_or_miss;
+    t.field("section area", pm(s.estimate, s.sigma) + " m^2 (hit or miss: " +
+                                std::to_string(s.points) + " points tested by IK, 1 sigma)");
+    a_ref = s.estimate;
+    a_sigma = s.sigma;
+  }
+  if (r.has_section) {
+    const std::string pc = an::occupancy_caveat(r.pixels, a_ref, a_sigma);
     t.field("section area, pixels", pm(r.pixels.estimate, r.pixels.bound) + " m^2 (" +
                                         fixed(r.pixels.cell_m * k_mm_per_m, 2) +
-                                        " mm pixels, bound)");
+                                        " mm pixels, bound" + (pc.empty() ? "" : "; " + pc) + ")");
+    if (rail) t.field("section plane", a.workspace().section_description());
+  }
+  if (r.membership_misses > 0)
+    out.warnings.push_back(std::to_string(r.membership_misses) + " of " +
+                           std::to_string(r.membership_checked) +
+                           " sampled endpoints failed the inverse-kinematics membership test; "
+                           "the hit-or-miss estimates are low");
   if (r.outside_grid > 0)
     out.warnings.push_back(std::to_string(r.outside_grid) +
                            " samples fell outside the occupancy grids; the occupancy estimates "
@@ -435,7 +494,8 @@ Command add_analyze_command(CLI::App& app) {
       ->type_name("DIR")
       ->required();
   cmd->add_option("--samples", st->samples,
-                  "workspace: configurations to draw (default 20000, up to 1e10); circle and "
+                  "workspace: configurations to draw (default 20000, lingxtend 1000, up to "
+                  "1e10; lingxtend also tests as many points by IK, at most 262144); circle and "
                   "square: points per path (default 500)")
       ->type_name("N");
   cmd->add_option("--seed", st->seed, "workspace: seed of the random draw (default 1)")

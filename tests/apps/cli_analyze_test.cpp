@@ -77,6 +77,14 @@ TEST(CliAnalyze, WorkspaceWritesTablesFiguresAndReport) {
   EXPECT_LT(j["volume_m3"]["estimate"].get<double>(), 0.19);
   EXPECT_LT(j["envelope_mm"]["x"][1].get<double>(), 720.8);
   EXPECT_GT(j["envelope_mm"]["z"][1].get<double>(), 850.0);
+  // A turning arm's reach is its radius about the base axis; no hit or miss without its test.
+  EXPECT_EQ(j["horizontal_reach_from"], "base_axis");
+  EXPECT_EQ(j["max_horizontal_reach_mm"], j["max_horizontal_radius_mm"]);
+  EXPECT_TRUE(j["volume_hit_or_miss_m3"].is_null());
+  EXPECT_TRUE(j["section_area_hit_or_miss_m2"].is_null());
+  EXPECT_TRUE(j["membership_check"].is_null());
+  EXPECT_NE(j["section_plane"].get<std::string>().find("the arm's vertical plane"),
+            std::string::npos);
   for (const auto& f : j["files"]) EXPECT_TRUE(fs::exists(dir / f.get<std::string>())) << f;
   const std::string report = read(dir / "report.md");
   EXPECT_NE(report.find("## Paper vs. Tendril"), std::string::npos);
@@ -99,7 +107,27 @@ TEST(CliAnalyze, LingxtendWorkspaceComparesWithTableTwo) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto j = r.json();
   EXPECT_EQ(j["samples"], 20000);
-  EXPECT_TRUE(j["volume_m3"].is_null());  // redundant map: voxels only
+  EXPECT_TRUE(j["volume_m3"].is_null());  // redundant map: no change of variables
+  // Hit or miss: as many points as samples, tested by the IK; 0.478 m^3 and 0.673 m^2 to
+  // within 3 sigma (docs/analysis.md).
+  const auto& v = j["volume_hit_or_miss_m3"];
+  EXPECT_EQ(v["points"], 20000);
+  EXPECT_NEAR(v["estimate"].get<double>(), 0.478, 3 * v["sigma"].get<double>() + 0.001);
+  EXPECT_LT(v["sigma"].get<double>(), 0.003);
+  EXPECT_NEAR(v["box_m3"].get<double>(), 1.646 * 0.846 * 0.505, 0.002);
+  const auto& a = j["section_area_hit_or_miss_m2"];
+  EXPECT_EQ(a["points"], 20000);
+  EXPECT_NEAR(a["estimate"].get<double>(), 0.673, 3 * a["sigma"].get<double>() + 0.001);
+  EXPECT_NE(j["section_plane"].get<std::string>().find("y = e4 = 151.0 mm"), std::string::npos);
+  EXPECT_FALSE(j["section_area_pixels_m2"].is_null());
+  EXPECT_EQ(j["membership_check"]["misses"], 0);
+  // The reach is measured from the rail's line (largest |y|, at most 574 mm); the radius about
+  // A's vertical axis is kept under its own name.
+  EXPECT_EQ(j["horizontal_reach_from"], "rail_line");
+  EXPECT_GT(j["max_horizontal_reach_mm"].get<double>(), 565.0);
+  EXPECT_LE(j["max_horizontal_reach_mm"].get<double>(), 574.0 + 1e-6);
+  EXPECT_EQ(j["max_horizontal_reach_mm"], j["envelope_mm"]["y"][1]);
+  EXPECT_GT(j["max_horizontal_radius_mm"].get<double>(), 1300.0);
   // Across the rail within the serial reach (423 mm) of C's line y = 151 mm; at most 574 mm.
   EXPECT_GE(j["envelope_mm"]["y"][0].get<double>(), 151.0 - 423.0 - 1e-6);
   EXPECT_LE(j["envelope_mm"]["y"][1].get<double>(), 574.0 + 1e-6);
@@ -107,10 +135,29 @@ TEST(CliAnalyze, LingxtendWorkspaceComparesWithTableTwo) {
   EXPECT_GE(j["envelope_mm"]["z"][0].get<double>(), 88.2);
   EXPECT_LE(j["envelope_mm"]["z"][1].get<double>(), 593.3);
   const std::string report = read(dir / "report.md");
-  for (const char* row : {"## Paper vs. Tendril", "| workspace volume (Table II) | 1.4e+09 mm³ |",
-                          "vs. UR3", "vs. IRB 360-1/800", "envelope x (Fig. 9)",
-                          "envelope y (Fig. 9)", "envelope z (Fig. 9)"})
+  for (const char* row :
+       {"## Paper vs. Tendril", "| workspace volume (Table II) | 1.4e+09 mm³ |", "vs. UR3",
+        "vs. IRB 360-1/800", "envelope x (Fig. 9)", "envelope y (Fig. 9)", "envelope z (Fig. 9)",
+        "| maximum vertical working cross-section (Tables II, III) |",
+        "| reach from the rail line |"})
     EXPECT_NE(report.find(row), std::string::npos) << row;
+  const std::string points = read(dir / "workspace_points.csv");
+  EXPECT_EQ(points.substr(0, points.find('\n')),
+            "x_mm,y_mm,z_mm,section_x_mm,section_z_mm,slider1_mm,span_mm,theta1_deg,theta2_deg,"
+            "theta3_deg,theta4_deg");
+  // The summary at the paper's default count names both radii and the estimators.
+  const TempDir dir2;
+  const CliRun t = run_tendril(
+      {"analyze", "workspace", "--arm", "lingxtend", "--out", dir2.str(), "--no-figures"});
+  ASSERT_EQ(t.exit_code, 0) << t.err;
+  for (const char* line :
+       {"samples                     1000 (seed 1", "reach from the rail line",
+        "mm (largest |y|: across the rail", "radius about frame A",
+        "m^3 (hit or miss: 1000 points tested by IK, 1 sigma)",
+        "m^2 (hit or miss: 1000 points tested by IK, 1 sigma)", "too coarse to quote",
+        "section plane               the vertical plane through C's line, y = e4 = 151.0 mm"})
+    EXPECT_NE(t.out.find(line), std::string::npos) << line << "\n" << t.out;
+  EXPECT_EQ(t.out.find("max horizontal radius"), std::string::npos) << t.out;
   expect_error(run_tendril({"analyze", "circle", "--arm", "lingxtend", "--out", dir.str()}), 100,
                "invalid_argument", 1, {"works only for --arm worm3dof"});
 }

@@ -108,7 +108,20 @@ std::vector<std::string> write_workspace_tables(const Arm& arm, const WorkspaceR
     m.text("sample maximum").end_row();
   }
   m.text("max_horizontal_radius").number(r.max_horizontal_radius_m * k_mm).empty().text("mm");
-  m.text("sample maximum of sqrt(x^2 + y^2)").end_row();
+  m.text("sample maximum of sqrt(x^2 + y^2), about the base frame's z axis").end_row();
+  m.text("max_abs_y").number(r.max_abs_y_m * k_mm).empty().text("mm");
+  m.text(r.reach_from == ReachFrom::RailLine
+             ? "sample maximum of |y|: the reach across the rail, from its line (x axis)"
+             : "sample maximum of |y|")
+      .end_row();
+  if (r.has_membership) {
+    const HitOrMissEstimate& v = r.volume_hit_or_miss;
+    m.text("volume").number(v.estimate).number(v.sigma).text("m^3");
+    m.text("hit or miss, " + std::to_string(v.hits) + " of " + std::to_string(v.points) +
+           " points of a " + text::sig(v.box_measure, 4) +
+           " m^3 box reached by IK; uncertainty 1 sigma")
+        .end_row();
+  }
   if (r.has_volume_density) {
     m.text("volume").number(r.volume_m3.estimate).number(r.volume_m3.sigma).text("m^3");
     m.text("change of variables, |box| mean |det J|; uncertainty 1 sigma").end_row();
@@ -123,6 +136,14 @@ std::vector<std::string> write_workspace_tables(const Arm& arm, const WorkspaceR
     if (r.has_section_density) {
       m.text("section_area").number(r.section_area_m2.estimate).number(r.section_area_m2.sigma);
       m.text("m^2").text("change of variables in the section plane; uncertainty 1 sigma").end_row();
+    }
+    if (r.has_membership) {
+      const HitOrMissEstimate& a = r.section_hit_or_miss;
+      m.text("section_area").number(a.estimate).number(a.sigma).text("m^2");
+      m.text("hit or miss, " + std::to_string(a.hits) + " of " + std::to_string(a.points) +
+             " points of a " + text::sig(a.box_measure, 4) +
+             " m^2 rectangle reached by IK; uncertainty 1 sigma")
+          .end_row();
     }
     m.text("section_area").number(r.pixels.estimate).number(r.pixels.bound).text("m^2");
     m.text("pixel occupancy, " + text::fixed(r.pixels.cell_m * k_mm, 3) +

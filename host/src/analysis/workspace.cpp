@@ -1,4 +1,5 @@
-// The Monte Carlo workspace sampler: chunks, threads, the pilot run and the reductions.
+// The Monte Carlo workspace sampler: chunks, threads, the pilot run and the reductions, then
+// hit or miss for the models that test membership.
 #include "tendril/host/analysis/workspace.hpp"
 
 #include <algorithm>
@@ -11,6 +12,7 @@
 #include <memory>
 #include <mutex>
 #include <stdexcept>
+#include <string>
 #include <thread>
 
 #include "tendril/host/analysis/random.hpp"
@@ -24,6 +26,8 @@ constexpr std::size_t k_batch = 256;      // samples per call of WorkspaceModel:
 constexpr std::uint64_t k_pilot = 65536;  // samples of the pilot run that fits the grids
 constexpr std::uint64_t k_stream_main = 1;
 constexpr std::uint64_t k_stream_pilot = 2;
+constexpr std::uint64_t k_stream_volume_points = 3;   // hit or miss in the bounding box
+constexpr std::uint64_t k_stream_section_points = 4;  // hit or miss in the section rectangle
 // The grids extend this fraction of the pilot's extent beyond it on every side.
 constexpr double k_grid_margin = 0.1;
 
@@ -36,6 +40,7 @@ struct ChunkStats {
   double lo[3] = {k_inf, k_inf, k_inf};
   double hi[3] = {-k_inf, -k_inf, -k_inf};
   double r2_max = 0;
+  double y_abs_max = 0;
   double u_lo = k_inf, u_hi = -k_inf, v_lo = k_inf, v_hi = -k_inf;
   double sum_w = 0, sum_w2 = 0;
   double sum_s = 0, sum_s2 = 0;
@@ -48,6 +53,7 @@ struct ChunkStats {
       hi[a] = std::max(hi[a], p[a]);
     }
     r2_max = std::max(r2_max, s.x_m * s.x_m + s.y_m * s.y_m);
+    y_abs_max = std::max(y_abs_max, std::fabs(s.y_m));
     u_lo = std::min(u_lo, s.section_u_m);
     u_hi = std::max(u_hi, s.section_u_m);
     v_lo = std::min(v_lo, s.section_v_m);
@@ -66,6 +72,7 @@ struct ChunkStats {
       hi[a] = std::max(hi[a], c.hi[a]);
     }
     r2_max = std::max(r2_max, c.r2_max);
+    y_abs_max = std::max(y_abs_max, c.y_abs_max);
     u_lo = std::min(u_lo, c.u_lo);
     u_hi = std::max(u_hi, c.u_hi);
     v_lo = std::min(v_lo, c.v_lo);
@@ -135,7 +142,58 @@ GridSpec grid_from_pilot(int dims, const std::vector<std::array<double, 3>>& pts
   return fit_grid(dims, lo, hi, measure, expected, opt.points_per_cell, max_cells);
 }
 
+// Hit or miss in the model's bounding box, and in its section rectangle when it has a section,
+// with the progress display fed from the calling thread.
+void run_hit_or_miss(const WorkspaceModel& model, const WorkspaceOptions& opt, std::uint64_t points,
+                     bool section, std::uint64_t work, WorkspaceResult& r) {
+  const std::vector<Interval> box = model.bounding_box();
+  const std::vector<Interval> rect = model.section_box();
+  if (box.size() != 3) throw std::invalid_argument("the model's bounding box is not 3D");
+  if (section && rect.size() != 2)
+    throw std::invalid_argument("the model's section rectangle is not 2D");
+  std::atomic<std::uint64_t> done{0};
+  std::atomic<bool> finished{false};
+  std::exception_ptr failure;
+  std::thread runner([&] {
+    try {
+      r.volume_hit_or_miss = hit_or_miss(
+          box, points, opt.seed, k_stream_volume_points, opt.threads,
+          [&](const double* p) {
+            return model.contains(Point{{p[0], p[1], p[2]}});
+          },
+          &done);
+      if (section)
+        r.section_hit_or_miss = hit_or_miss(
+            rect, points, opt.seed, k_stream_section_points, opt.threads,
+            [&](const double* p) { return model.contains(model.section_point(p[0], p[1])); },
+            &done);
+    } catch (...) {
+      failure = std::current_exception();
+    }
+    finished.store(true);
+  });
+  while (opt.progress && !finished.load()) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    opt.progress(opt.samples + done.load(std::memory_order_relaxed), work);
+  }
+  runner.join();
+  if (failure) std::rethrow_exception(failure);
+  r.has_membership = true;
+}
+
 }  // namespace
+
+std::string occupancy_caveat(const OccupancyEstimate& e, double reference, double sigma) {
+  const auto percent = [](double x) { return std::to_string(std::lround(100 * x)) + " %"; };
+  if (sigma >= 0 && reference > 0 && std::fabs(e.estimate - reference) > e.bound + 3 * sigma)
+    return (e.estimate < reference ? percent(1 - e.estimate / reference) + " low"
+                                   : percent(e.estimate / reference - 1) + " high") +
+           " against the estimate of stated error: the samples leave cells empty near the "
+           "boundary, its bound does not hold; a check only";
+  if (e.estimate > 0 && e.bound > 0.25 * e.estimate)
+    return "too coarse to quote: the bound is " + percent(e.bound / e.estimate) + " of it";
+  return "";
+}
 
 WorkspaceResult sample_workspace(const WorkspaceModel& model, const WorkspaceOptions& opt) {
   const auto t0 = std::chrono::steady_clock::now();
@@ -174,6 +232,13 @@ WorkspaceResult sample_workspace(const WorkspaceModel& model, const WorkspaceOpt
   const std::size_t slots = static_cast<std::size_t>((opt.samples + stride - 1) / stride);
   std::vector<WorkspaceSample> slot_points(slots);
   std::vector<double> slot_q(slots * dim);
+
+  // Hit or miss afterwards: as many points as samples, within the cap, for the volume and for
+  // the section. The progress display counts them with the samples.
+  const bool membership = model.has_membership();
+  const std::uint64_t hm_points =
+      membership ? std::min(opt.samples, std::max<std::uint64_t>(opt.max_membership_points, 1)) : 0;
+  const std::uint64_t work = opt.samples + hm_points * (section ? 2 : 1);
 
   const std::uint64_t n_chunks = (opt.samples + k_chunk - 1) / k_chunk;
   std::vector<ChunkStats> stats(static_cast<std::size_t>(n_chunks));
@@ -229,12 +294,11 @@ WorkspaceResult sample_workspace(const WorkspaceModel& model, const WorkspaceOpt
   if (opt.progress) {
     while (finished.load() < threads) {
       std::this_thread::sleep_for(std::chrono::milliseconds(100));
-      opt.progress(done.load(std::memory_order_relaxed), opt.samples);
+      opt.progress(done.load(std::memory_order_relaxed), work);
     }
   }
   for (std::thread& t : pool) t.join();
   if (failure) std::rethrow_exception(failure);
-  if (opt.progress) opt.progress(opt.samples, opt.samples);
 
   ChunkStats all;
   for (const ChunkStats& c : stats) all.merge(c);
@@ -248,6 +312,8 @@ WorkspaceResult sample_workspace(const WorkspaceModel& model, const WorkspaceOpt
   r.box_measure = box_measure;
   for (int a = 0; a < 3; ++a) r.envelope_m[a] = {all.lo[a], all.hi[a]};
   r.max_horizontal_radius_m = std::sqrt(all.r2_max);
+  r.max_abs_y_m = all.y_abs_max;
+  r.reach_from = model.reach_from();
   const double n = static_cast<double>(opt.samples);
   r.has_volume_density = model.has_volume_density();
   if (r.has_volume_density) r.volume_m3 = mean_estimate(all.sum_w, all.sum_w2, n, box_measure);
@@ -269,6 +335,16 @@ WorkspaceResult sample_workspace(const WorkspaceModel& model, const WorkspaceOpt
     r.plot_points.push_back(slot_points[s]);
     r.plot_coordinates.insert(r.plot_coordinates.end(), &slot_q[s * dim], &slot_q[s * dim] + dim);
   }
+  if (membership) {
+    run_hit_or_miss(model, opt, hm_points, section, work, r);
+    // Every endpoint the forward kinematics reached must pass the test: a check of the test on
+    // the kept samples.
+    for (const WorkspaceSample& p : r.plot_points) {
+      ++r.membership_checked;
+      if (!model.contains(Point{{p.x_m, p.y_m, p.z_m}})) ++r.membership_misses;
+    }
+  }
+  if (opt.progress) opt.progress(work, work);
   r.elapsed_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return r;
 }

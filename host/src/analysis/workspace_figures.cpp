@@ -1,5 +1,6 @@
 // The workspace figures: the paper's Fig. 10 (three orthogonal views with the arm in its
 // canonical pose) and the vertical section.
+#include <algorithm>
 #include <string>
 #include <vector>
 
@@ -68,10 +69,16 @@ std::vector<std::string> write_workspace_figures(const Arm& arm, const Workspace
     std::string area = text::plus_minus(r.pixels.estimate, r.pixels.bound) + " m^2 (pixels)";
     if (r.has_section_density)
       area = text::plus_minus(r.section_area_m2.estimate, r.section_area_m2.sigma) + " m^2";
+    else if (r.has_membership)
+      area = text::plus_minus(r.section_hit_or_miss.estimate, r.section_hit_or_miss.sigma) +
+             " m^2 (hit or miss)";
+    // A rail arm's section is parallel to the rail; a turning arm's is its own plane.
+    const char* plane = r.reach_from == ReachFrom::RailLine
+                            ? "vertical section parallel to the rail, through C's line"
+                            : "vertical section in the arm's plane";
     std::string s = k_palette;
     s += "set size ratio -1\nset key top left opaque box\n";
-    s += "set title " +
-         gp_string(arm.name() + ": vertical section in the arm's plane, area " + area) + "\n";
+    s += "set title " + gp_string(arm.name() + ": " + plane + ", area " + area) + "\n";
     s += "set xlabel " + gp_string(axis_label(ws.section_u_name())) + "\nset ylabel " +
          gp_string(axis_label(ws.section_v_name())) + "\n";
     if (colour) s += "set cblabel '|det J| (m^3)'\n";
@@ -79,10 +86,16 @@ std::vector<std::string> write_workspace_figures(const Arm& arm, const Workspace
          (colour ? ":\"abs_det_j_m3\" with points pt 7 ps 0.3 lc palette"
                  : " with points pt 7 ps 0.3 lc rgb '#3b528b'") +
          " notitle, \\\n";
-    // The canonical pose lies in the section plane with theta1 = 0: its x is the section's u.
+    // The canonical pose lies in the section plane (worm3dof: theta1 = 0; lingxtend: every
+    // joint but slider 1's pivot, drawn where it lies along the rail): its x is the section's u.
     s += "     'workspace_arm.csv' using \"x_mm\":\"z_mm\" " + std::string(k_arm_style) +
          " title 'canonical pose'\n";
-    const std::vector<std::string> more = render_figure(dir, "workspace_section", 1200, 900, s);
+    // As tall as the section's shape needs beside the title and the axes, at most 900 pixels.
+    const double u_span = r.section_u_m.max - r.section_u_m.min;
+    const double v_span = r.section_v_m.max - r.section_v_m.min;
+    const int height =
+        u_span > 0 ? std::clamp(static_cast<int>(1200 * v_span / u_span) + 250, 500, 900) : 900;
+    const std::vector<std::string> more = render_figure(dir, "workspace_section", 1200, height, s);
     files.insert(files.end(), more.begin(), more.end());
   }
   return files;

@@ -27,6 +27,18 @@ std::string pm(const MonteCarloEstimate& e) {
   return text::plus_minus(e.estimate, e.sigma);
 }
 
+std::string hit_or_miss_text(const HitOrMissEstimate& e, const char* unit) {
+  return text::plus_minus(e.estimate, e.sigma) + " " + unit + " (" + text::count(e.hits) + " of " +
+         text::count(e.points) + " points reached)";
+}
+
+// "voxel occupancy; ± worst-case bound", with the caveat when there is one.
+std::string occupancy_how(const char* what, const OccupancyEstimate& e, double reference,
+                          double sigma) {
+  const std::string c = occupancy_caveat(e, reference, sigma);
+  return std::string(what) + " occupancy; ± worst-case bound" + (c.empty() ? "" : "; " + c);
+}
+
 std::string occupancy_text(const OccupancyEstimate& e, const char* unit, const char* cell) {
   return text::plus_minus(e.estimate, e.bound) + " " + unit + " (" + text::count(e.occupied) + " " +
          cell + "s of " + text::fixed(e.cell_m * k_mm, 2) + " mm, " + text::count(e.boundary) +
@@ -114,27 +126,67 @@ std::string workspace_report(const Arm& arm, const WorkspaceResult& r, const Rep
   for (int a = 0; a < 3; ++a)
     rows.push_back({std::string("envelope ") + axis[a], mm_range(r.envelope_m[a]),
                     "smallest and largest sample"});
-  rows.push_back({"largest horizontal radius",
-                  text::fixed(r.max_horizontal_radius_m * k_mm, 1) + " mm",
-                  "largest sqrt(x² + y²) of a sample"});
-  if (r.has_volume_density)
+  if (r.reach_from == ReachFrom::RailLine) {
+    rows.push_back({"reach from the rail line", text::fixed(r.max_abs_y_m * k_mm, 1) + " mm",
+                    "largest |y| of a sample: the horizontal distance across the rail from its "
+                    "line (the x axis)"});
+    rows.push_back({"radius about the base frame's z axis",
+                    text::fixed(r.max_horizontal_radius_m * k_mm, 1) + " mm",
+                    "largest sqrt(x² + y²) of a sample, about the vertical through the rail's "
+                    "start: not a reach of this arm"});
+  } else {
+    rows.push_back({"largest horizontal radius",
+                    text::fixed(r.max_horizontal_radius_m * k_mm, 1) + " mm",
+                    "largest sqrt(x² + y²) of a sample"});
+  }
+  // The estimates of stated standard error the occupancy is checked against.
+  double v_ref = 0, v_sigma = -1, a_ref = 0, a_sigma = -1;
+  if (r.has_volume_density) {
     rows.push_back({"volume", pm(r.volume_m3) + " m³",
                     "change of variables: |box| × mean |det J|; ± one standard error"});
-  rows.push_back(
-      {"volume", occupancy_text(r.voxels, "m³", "voxel"), "voxel occupancy; ± worst-case bound"});
+    v_ref = r.volume_m3.estimate;
+    v_sigma = r.volume_m3.sigma;
+  } else if (r.has_membership) {
+    rows.push_back({"volume", hit_or_miss_text(r.volume_hit_or_miss, "m³"),
+                    "hit or miss: points uniform in a " +
+                        text::sig(r.volume_hit_or_miss.box_measure, 4) +
+                        " m³ box that holds the workspace, each tested by the inverse "
+                        "kinematics; ± one standard error"});
+    v_ref = r.volume_hit_or_miss.estimate;
+    v_sigma = r.volume_hit_or_miss.sigma;
+  }
+  rows.push_back({"volume", occupancy_text(r.voxels, "m³", "voxel"),
+                  occupancy_how("voxel", r.voxels, v_ref, v_sigma)});
   rows.push_back({"volume, voxels twice as large", occupancy_text(r.voxels_coarse, "m³", "voxel"),
                   "the same occupancy, coarser: a check of the resolution"});
   if (r.has_section) {
-    if (r.has_section_density)
+    if (r.has_section_density) {
       rows.push_back({"vertical section area", pm(r.section_area_m2) + " m²",
                       "change of variables in the section plane; ± one standard error"});
+      a_ref = r.section_area_m2.estimate;
+      a_sigma = r.section_area_m2.sigma;
+    } else if (r.has_membership) {
+      rows.push_back({"vertical section area", hit_or_miss_text(r.section_hit_or_miss, "m²"),
+                      "hit or miss: points uniform in a " +
+                          text::sig(r.section_hit_or_miss.box_measure, 4) +
+                          " m² rectangle of the section plane, each tested by the inverse "
+                          "kinematics; ± one standard error"});
+      a_ref = r.section_hit_or_miss.estimate;
+      a_sigma = r.section_hit_or_miss.sigma;
+    }
     rows.push_back({"vertical section area", occupancy_text(r.pixels, "m²", "pixel"),
-                    "pixel occupancy; ± worst-case bound"});
+                    occupancy_how("pixel", r.pixels, a_ref, a_sigma)});
     rows.push_back({"section extent",
                     ws.section_u_name() + " " + mm_range(r.section_u_m) + ", " +
                         ws.section_v_name() + " " + mm_range(r.section_v_m),
                     ws.section_description()});
   }
+  if (r.has_membership)
+    rows.push_back({"membership test on the samples",
+                    text::count(r.membership_checked - r.membership_misses) + " of " +
+                        text::count(r.membership_checked) + " reached",
+                    "the endpoints of the samples kept for the figures, tested by the inverse "
+                    "kinematics: all must be reached"});
   if (r.outside_grid > 0)
     rows.push_back({"samples beyond the grids", text::count(r.outside_grid),
                     "the occupancy figures are lower bounds"});
@@ -146,7 +198,11 @@ std::string workspace_report(const Arm& arm, const WorkspaceResult& r, const Rep
   } else if (const lingxtend::Model<double>* m = lingxtend_model_of(arm)) {
     s += "## Paper vs. Tendril\n\n";
     s += "The position map is redundant (the sliders and the yaw joints both move the tip along "
-         "the rail), so the volume is the voxel estimate alone.\n\n";
+         "the rail), so there is no change of variables: the volume and the section's area are "
+         "hit or miss, each point tested by the core's inverse kinematics, as the paper's own "
+         "Monte Carlo does (random points kept when its IK reaches them). The voxels and pixels "
+         "of the samples are a check; they come out low, as the samples thin out towards the "
+         "workspace's ends.\n\n";
     s += lingxtend_paper_table(*m, r) + "\n";
   }
   s += "## Files\n\n";

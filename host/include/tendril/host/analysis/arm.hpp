@@ -42,6 +42,11 @@ struct WorkspaceSample {
   bool valid;  // false: no configuration exists for these coordinates (e.g. an open linkage)
 };
 
+// Where an arm's horizontal reach is measured from: the vertical axis of the base frame (a
+// turning base: the reach is sqrt(x^2 + y^2)), or the base frame's x axis, along which a rail
+// runs (the reach is the horizontal distance from the rail's line, |y|).
+enum class ReachFrom { BaseAxis, RailLine };
+
 // The map from a box of independent joint coordinates, sampled uniformly, to the workspace.
 class WorkspaceModel {
  public:
@@ -69,6 +74,23 @@ class WorkspaceModel {
   virtual std::string section_u_name() const = 0;
   virtual std::string section_v_name() const = 0;
   virtual std::string section_description() const = 0;
+
+  // How the largest horizontal reach is measured for this arm.
+  virtual ReachFrom reach_from() const { return ReachFrom::BaseAxis; }
+
+  // Hit or miss (docs/analysis.md): an arm that can decide whether a point is reachable (by its
+  // inverse kinematics) gets volume and section estimates from points drawn uniformly in a box
+  // that holds the whole workspace, the fraction reached times the box.
+  virtual bool has_membership() const { return false; }
+  // Whether some configuration within every limit puts the endpoint at p (m). Called from
+  // several threads at once; must not modify shared state.
+  virtual bool contains(const Point&) const { return false; }
+  // A box (x, y, z; m) certain to hold the whole workspace.
+  virtual std::vector<Interval> bounding_box() const { return {}; }
+  // A rectangle (u, v; m) certain to hold the whole section, and the point of the base frame
+  // at section coordinates (u, v).
+  virtual std::vector<Interval> section_box() const { return {}; }
+  virtual Point section_point(double u_m, double v_m) const { return Point{{u_m, 0, v_m}}; }
 };
 
 // ---------------------------------------------------------------------------------------------
