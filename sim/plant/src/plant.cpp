@@ -393,7 +393,7 @@ void Plant::link_side(double h, const Vec3<double>& q_gen) {
   }
 }
 
-void Plant::substep(double h, double sense_alpha) {
+void Plant::substep(double h, double sense_alpha, bool report) {
   const Vec3<double> load = external_loads(false);
   Vec3<double> q_gen = load;
   const CircuitConditions base{supply_on_, false, false};
@@ -407,6 +407,11 @@ void Plant::substep(double h, double sense_alpha) {
     a.last = a.circuit.advance(p_.bridge, m.resistance_ohm, m.inductance_h, time_s_, h, a.pins,
                                emf, cond);
     a.sense_a += sense_alpha * (a.last.mean_sense_a - a.sense_a);
+    if (report) {
+      a.step_charge += a.last.mean_current_a * h;
+      a.step_volt_s += a.last.mean_terminal_v * h;
+      a.step_s += h;
+    }
     a.belt_torque_nm = belt_torque(i);
     q_gen[i] += a.belt_torque_nm;
     motor_side(i, h, m.torque_constant_nm_a * a.last.mean_current_a, a.belt_torque_nm);
@@ -423,7 +428,12 @@ void Plant::step(double dt_s) {
   const double h = dt_s / static_cast<double>(count);
   const double alpha =
       p_.bridge.sense_filter_s > 0 ? 1.0 - std::exp(-h / p_.bridge.sense_filter_s) : 1.0;
-  for (long k = 0; k < count; ++k) substep(h, alpha);
+  // The reported means cover the step's last PWM period (whole sub-steps), so that they
+  // neither alias with the PWM nor include how the step began.
+  const double period = 1.0 / p_.bridge.pwm_frequency_hz;
+  const long window = std::min(count, std::max(1L, static_cast<long>(std::ceil(period / h - 1e-9))));
+  for (Axis& a : ax_) a.step_charge = a.step_volt_s = a.step_s = 0;
+  for (long k = 0; k < count; ++k) substep(h, alpha, k >= count - window);
   gripper_.step(dt_s, supply_on_);
   refresh_state();
 }
@@ -445,10 +455,11 @@ void Plant::refresh_state() {
     o.motor_rad_s = a.motor_rad_s;
     o.output_rad_s = a.motor_rad_s / p_.motors[i].ratio;
     o.current_a = a.circuit.current_a();
-    o.mean_current_a = a.last.mean_current_a;
-    o.terminal_v = a.last.mean_terminal_v;
+    const bool stepped = a.step_s > 0;
+    o.mean_current_a = stepped ? a.step_charge / a.step_s : a.last.mean_current_a;
+    o.terminal_v = stepped ? a.step_volt_s / a.step_s : a.last.mean_terminal_v;
     o.back_emf_v = mp.torque_constant_nm_a * a.motor_rad_s;
-    o.motor_torque_nm = mp.torque_constant_nm_a * a.last.mean_current_a;
+    o.motor_torque_nm = mp.torque_constant_nm_a * o.mean_current_a;
     o.belt_torque_nm = a.belt_torque_nm;
     o.load_torque_nm = a.load_torque_nm;
     o.reflected_inertia_kgm2 = dyn_.mass.m[i][i] / (nt * nt);

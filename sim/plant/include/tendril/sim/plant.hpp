@@ -43,11 +43,16 @@ struct AxisState {
   double motor_rad;          // motor shaft, zero at power-up
   double motor_rad_s;
   double output_rad_s;       // gearbox output shaft
-  double current_a;          // armature current at the end of the step (+ drives forward)
-  double mean_current_a;     // over the last sub-step
-  double terminal_v;         // mean across the motor over the last sub-step (V)
+  // Means are over the last PWM period of the last step() (the whole sub-steps covering it,
+  // or the step if shorter): a 25 us sub-step is half a 20 kHz period, so its own mean shows
+  // only the on- or the off-time (with fast decay, -(Vs + 1.8 V) across a motor turning
+  // forward, then the back-EMF once the current has died).
+  double current_a;          // armature current at the end of the step (+ drives forward):
+                             // one instant of the ripple, 0 in a discontinuous off-time
+  double mean_current_a;     // over the last PWM period
+  double terminal_v;         // mean across the motor over the last PWM period (V)
   double back_emf_v;
-  double motor_torque_nm;    // K i at the motor shaft, mean over the last sub-step
+  double motor_torque_nm;    // K i at the motor shaft, mean over the last PWM period
   double belt_torque_nm;     // the belt's pull on the joint pulley
   double load_torque_nm;     // everything else on the axis: gravity, endpoint forces, stops
   double reflected_inertia_kgm2;  // the links' inertia M_ii seen at the motor shaft
@@ -137,6 +142,7 @@ class Plant {
     double backlash_rad = 0, slip_torque_nm = 0;
     u32 slips = 0;
     CircuitStep last{};
+    double step_charge = 0, step_volt_s = 0, step_s = 0;  // over the step's last PWM period
     double belt_torque_nm = 0, load_torque_nm = 0;
     bool end_stop = false;
   };
@@ -146,7 +152,7 @@ class Plant {
   double gearbox_axis_rad(usize i) const;
   double belt_torque(usize i);
   Vec3<double> external_loads(bool endpoint);
-  void substep(double h, double sense_alpha);
+  void substep(double h, double sense_alpha, bool report);  // report: adds to the means
   void motor_side(usize i, double h, double motor_torque_nm, double belt_torque_nm);
   void link_side(double h, const Vec3<double>& q_gen);
   void refresh_state();
