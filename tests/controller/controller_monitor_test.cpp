@@ -205,7 +205,7 @@ TYPED_TEST(ControllerMonitor, CollisionFromTheMeasuredCurrent) {
   rig.hal.current_fitted = true;
   rig.calibrated();
   ASSERT_EQ(rig.set("current_sense", 1).status, Status::Ok);
-  ASSERT_EQ(rig.set("motor_r_ohm", 8).status, Status::Ok);
+  ASSERT_EQ(rig.set("motor_r_ohm", 4.4).status, Status::Ok);
   const double latency = contact_during_circle(rig, 0.8, {0, 1, 2});
   expect_alarm(rig, Status::Collision);
   EXPECT_LE(latency, 0.020);

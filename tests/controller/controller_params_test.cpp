@@ -45,10 +45,12 @@ TEST(ControllerParamTable, NamesAreShortUniqueAndDefaultsInRange) {
   EXPECT_DOUBLE_EQ(j2min.max, 145);
   EXPECT_DOUBLE_EQ(param_bounds(ParamId::J3MaxDeg, m).def, -35);
   EXPECT_DOUBLE_EQ(param_bounds(ParamId::J1MinDeg, m).def, -45);
-  // The default gains are the closed-loop tests' (tests/control): 200 V/rad, 200 V/(rad s),
-  // 6 V s/rad, and the feed-forward K_e + kd = 13.64 + 5.73 V s/rad.
+  // The default gains are those tuned on the simulated drive train at 1 kHz
+  // (docs/controller.md): 20 V/deg = 1146 V/rad, 100 V/(deg s), 0.1 V s/deg, and the
+  // feed-forward K_e + kd = 13.64 + 5.73 V s/rad.
   const Params<double> p = default_params(m);
-  EXPECT_NEAR(p[ParamId::Pid1Kp] * 180 / M_PI, 200, 1);
+  EXPECT_NEAR(p[ParamId::Pid1Kp] * 180 / M_PI, 1146, 1);
+  EXPECT_NEAR(p[ParamId::Pid1Ki] * 180 / M_PI, 5730, 1);
   const double ke = control::worm_velocity_feedforward_v_s_per_rad(m);
   EXPECT_NEAR(p[ParamId::Pid2Kff] * 180 / M_PI, ke + p[ParamId::Pid2Kd] * 180 / M_PI, 0.2);
   EXPECT_EQ(p[ParamId::ReducedSpeedMmS], 250);

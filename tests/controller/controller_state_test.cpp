@@ -38,10 +38,10 @@ TYPED_TEST(ControllerState, UncalibratedRefusesMotionButAllowsJogCalibrateParame
   EXPECT_EQ(rig.send(Verb::Get, {}, 0, 0, "loop_hz").status, Status::Ok);
   EXPECT_EQ(rig.send(Verb::Get, {}, 0, 0, "no_such").status, Status::UnknownParameter);
   EXPECT_EQ(rig.set("jog_duty_pct", 40).status, Status::Ok);
-  EXPECT_EQ(rig.send(Verb::Gripper, {}, 0).status, Status::Ok);
-  EXPECT_EQ(rig.hal.gripper_us, 2000);
-  EXPECT_EQ(rig.send(Verb::Gripper, {}, 1).status, Status::Ok);
+  EXPECT_EQ(rig.send(Verb::Gripper, {}, 0).status, Status::Ok);  // close
   EXPECT_EQ(rig.hal.gripper_us, 1000);
+  EXPECT_EQ(rig.send(Verb::Gripper, {}, 1).status, Status::Ok);  // open
+  EXPECT_EQ(rig.hal.gripper_us, 2000);
   EXPECT_EQ(rig.send(Verb::Stop).status, Status::Ok);
   EXPECT_EQ(rig.send(Verb::Clear).status, Status::Ok);
   EXPECT_EQ(rig.ctl.state(), State::Uncalibrated);
@@ -175,7 +175,7 @@ TYPED_TEST(ControllerState, EmergencyStopLatchesUntilClearAndRefusesEveryMotion)
   EXPECT_EQ(rig.send(Verb::Gripper, {}, 1).status, Status::AlarmLatched);
   EXPECT_EQ(rig.send(Verb::Stop).status, Status::Ok);
   EXPECT_EQ(rig.send(Verb::Status).status, Status::Ok);
-  EXPECT_EQ(rig.set("pid1_kp", 3.5).status, Status::Ok);  // parameters stay settable
+  EXPECT_EQ(rig.set("pid1_kp", 15).status, Status::Ok);  // parameters stay settable
   rig.run(0.5);
   EXPECT_EQ(rig.hal.writes, writes);  // nothing driven while latched
   EXPECT_EQ(rig.ctl.state(), State::Alarm);

@@ -35,6 +35,7 @@
 #include "tendril/control/pid.hpp"
 #include "tendril/control/worm_drive_output.hpp"
 #include "tendril/controller/active_motion.hpp"
+#include "tendril/controller/drive_map.hpp"
 #include "tendril/controller/gripper.hpp"
 #include "tendril/controller/hal.hpp"
 #include "tendril/controller/monitors.hpp"
@@ -60,6 +61,15 @@ constexpr usize k_event_capacity = 4;
 constexpr u32 k_still_us = 100000;
 // The measured endpoint (FK) and the speed monitor are updated about this often.
 constexpr u32 k_fk_period_us = 10000;
+// Time constant of the measured axis speeds behind the drive map's back-EMF (s).
+constexpr float k_speed_filter_s = 0.003f;
+// A drive request within this current of zero coasts (A): the worm gears hold the arm.
+constexpr float k_zero_current_a = 0.002f;
+// After a fault the motors are braked (shorted through the bridge) until every encoder has
+// been still this long, at most k_fault_brake_max_us, then the bridges are disabled: a coasting
+// rotor carries its joint on by up to 23 deg (docs/simulation.md, "Brake against coast").
+constexpr u32 k_fault_brake_still_us = 20000;
+constexpr u32 k_fault_brake_max_us = 300000;
 
 template <typename T, typename Hal>
 class WormController {
@@ -92,6 +102,7 @@ class WormController {
     hold_at(canonical_pose());
     state_ = protocol::State::Uncalibrated;
     calibrated_ = false;
+    brake_us_ = 0;
     last_us_ = now_us;
     first_step_ = true;
     begun_ = true;
@@ -200,6 +211,7 @@ class WormController {
       soft_.joint_rad[j].max = deg(p.v[static_cast<usize>(ParamId::J1MinDeg) + 2 * j + 1]);
     }
     for (usize i = 0; i < 3; ++i) bridges_[i] = control::l298n_worm_arm_params<T>();
+    drive_ = l298n_fast_decay(model_.drive.supply_v, p[ParamId::MotorROhm]);
     collision_params_ = CollisionParams<T>{p[ParamId::CollisionV],
                                            ms(p[ParamId::CollisionMs]),
                                            control::worm_velocity_feedforward_v_s_per_rad(model_),
@@ -267,6 +279,7 @@ class WormController {
   void raise(const Fault<T>& f) {
     hal_.outputs_off();
     volts_ = Vec3<T>{};
+    brake_us_ = k_fault_brake_max_us;  // the next cycles brake the motors to rest
     if (state_ == protocol::State::Alarm && fault_.status == Status::EmergencyStop &&
         f.status != Status::EmergencyStop) {
       return;  // the estop stays the latched reason
@@ -292,6 +305,7 @@ class WormController {
   // start of the next motion.
   void go_idle() {
     hal_.outputs_off();
+    brake_us_ = 0;
     volts_ = Vec3<T>{};
     drop_motion();
     state_ = calibrated_ ? protocol::State::Idle : protocol::State::Uncalibrated;
@@ -310,6 +324,7 @@ class WormController {
     a_set_prev_ = a_set_;
     v_set_ = Vec3<T>{};
     alpha_set_ = Vec3<T>{};
+    w_meas_ = Vec3<T>{};  // from rest
     collision_.reset(a_meas_);
     stall_.reset(raw_);
     speed_.reset();
@@ -334,6 +349,7 @@ class WormController {
   void begin_motion_phase() {
     tau_us_ = 0;
     tau_frac_us_ = 0;
+    phase_fresh_ = true;
     settle_us_ = 0;
     feed_.set(static_cast<T>(1));
     s_max_ = 1;
@@ -414,6 +430,10 @@ class WormController {
   }
 
   void jog_cycle(u32 dt_us);
+  // The bridge commands for the axis voltages `v` (V, mean across each motor) and the voltages
+  // they apply; `drive` the request as a fraction of full drive, for the stall monitor.
+  void output_stage(const Vec3<T>& v, control::HBridgeCommand (&cmd)[3], Vec3<T>& applied,
+                    T (&drive)[3]) const;
   void position_cycle(u32 dt_us, T dt);
   bool evaluate_target(u32 dt_us, T dt);  // false: a fault was raised
   bool solve_target(const Vec3<T>& p);    // false: a fault was raised
@@ -431,7 +451,8 @@ class WormController {
   Params<T> params_;
   control::Pid<T> pid_[3];
   control::PaperPid<T> paper_[3];
-  control::HBridgeParams<T> bridges_[3] = {};
+  control::HBridgeParams<T> bridges_[3] = {};  // PWM top and wiring of each channel
+  DriveModel<T> drive_{};                      // the L298N's fast-decay output stage
   CollisionParams<T> collision_params_{};
   Structure structure_ = Structure::TendrilPid;
   u32 period_us_ = 1000;
@@ -456,6 +477,7 @@ class WormController {
   T s_max_ = 1;  // the speed scale resume returns to (below 1 after reduced mode cut in)
   u32 tau_us_ = 0;
   T tau_frac_us_ = 0;
+  bool phase_fresh_ = false;  // tau has not advanced yet in the running phase
   u32 settle_us_ = 0;
   Pose<T> plan_end_{};  // where the last queued motion ends
   motion::PointMode<T> pm_;
@@ -473,6 +495,7 @@ class WormController {
   i32 offset_[3] = {0, 0, 0};
   u32 last_change_us_[3] = {0, 0, 0};
   Vec3<T> a_meas_{};
+  Vec3<T> w_meas_{};  // measured axis speeds, low-passed (rad/s): the back-EMF for the drive map
   Joints q_meas_{};
   Vec3<T> p_meas_{};
   Vec3<T> volts_{};
@@ -486,6 +509,7 @@ class WormController {
   CollisionMonitor<T> collision_;
   LinkWatchdog link_;
   u32 fk_accum_us_ = 0;
+  u32 brake_us_ = 0;  // after a fault: how much longer the motors may be braked
 
   // Time.
   u32 last_us_ = 0;

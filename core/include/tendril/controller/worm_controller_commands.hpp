@@ -146,6 +146,7 @@ typename WormController<T, Hal>::Reply WormController<T, Hal>::handle(const prot
       if (state_ != protocol::State::Jogging) {
         stall_.reset(raw_);
         speed_.reset();
+        w_meas_ = Vec3<T>{};  // from rest
         for (usize j = 0; j < 4; ++j) {
           const worm3dof::Range<T> rg = worm3dof::joint_range(soft_, j);
           const T out = q_meas_[j] < rg.min ? rg.min - q_meas_[j] : q_meas_[j] - rg.max;

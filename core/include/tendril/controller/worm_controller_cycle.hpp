@@ -37,7 +37,20 @@ void WormController<T, Hal>::step(u32 now_us) {
     if (raw_[i] != prev_raw_[i]) last_change_us_[i] = now_us;
     prev_raw_[i] = raw_[i];
   }
+  const Vec3<T> before = a_meas_;
   measure();
+  {
+    // The speed behind the back-EMF the drive map needs: one encoder count per 1 ms cycle is
+    // 0.3 rad/s (4 V of back-EMF), so it is low-passed (k_speed_filter_s).
+    // At most twice the unloaded speed, as the encoder check allows: a glitch the jump check
+    // catches must not leave a huge back-EMF in the filter.
+    const T k = dt / (static_cast<T>(k_speed_filter_s) + dt);
+    const T cap = 2 * worm3dof::max_axis_speed_rad_s(model_);
+    for (usize i = 0; i < 3; ++i) {
+      const T w = math::clamp((a_meas_[i] - before[i]) / dt, -cap, cap);
+      w_meas_[i] += k * (w - w_meas_[i]);
+    }
+  }
   if (jump.raised() && state_ != protocol::State::Alarm) raise(jump);
 
   fk_accum_us_ += dt_us;
@@ -62,7 +75,21 @@ void WormController<T, Hal>::step(u32 now_us) {
     fk_accum_us_ = 0;
   }
   if (state_ == protocol::State::Alarm) {
-    hal_.outputs_off();  // every cycle: whatever else happened, nothing drives
+    // Nothing drives while latched: first the motors are braked until they stand still, then
+    // (and every cycle after) the bridges are disabled.
+    bool still = true;
+    for (usize i = 0; i < 3; ++i)
+      still = still && now_us - last_change_us_[i] >= k_fault_brake_still_us;
+    if (brake_us_ > 0 && !still) {
+      brake_us_ -= dt_us < brake_us_ ? dt_us : brake_us_;
+      control::HBridgeCommand brake[3];
+      for (usize i = 0; i < 3; ++i)
+        brake[i] = control::HBridgeCommand{bridges_[i].pwm_top, false, true};
+      hal_.write_bridges(brake);
+    } else {
+      brake_us_ = 0;
+      hal_.outputs_off();
+    }
     return;
   }
 
@@ -94,18 +121,30 @@ void WormController<T, Hal>::step(u32 now_us) {
 }
 
 template <typename T, typename Hal>
+void WormController<T, Hal>::output_stage(const Vec3<T>& v, control::HBridgeCommand (&cmd)[3],
+                                          Vec3<T>& applied, T (&drive)[3]) const {
+  const T full = drive_.supply_v - drive_.drive_drop_v;
+  for (usize i = 0; i < 3; ++i) {
+    const T emf = collision_params_.k_emf_v_s * w_meas_[i];
+    const DriveCommand<T> d =
+        drive_for_voltage(drive_, v[i], emf, static_cast<T>(k_zero_current_a));
+    cmd[i] = bridge_command(d, bridges_[i].pwm_top, bridges_[i].reversed);
+    const DriveCommand<T> back =
+        from_bridge_command<T>(cmd[i], bridges_[i].pwm_top, bridges_[i].reversed);
+    applied[i] = mean_voltage(drive_, back.duty, back.dir, emf);  // coasting: the back-EMF
+    drive[i] = math::min(math::fabs(v[i]) / full, static_cast<T>(1));
+  }
+}
+
+template <typename T, typename Hal>
 void WormController<T, Hal>::jog_cycle(u32 dt_us) {
   Vec3<T> v{};
-  for (usize i = 0; i < 3; ++i) {
-    v[i] = static_cast<T>(jog_dir_[i]) * jog_duty_[i] * control::max_motor_voltage(bridges_[i]);
-  }
-  const control::WormBridgeCommands c = control::worm_bridge_commands(bridges_, v);
+  const T full = drive_.supply_v - drive_.drive_drop_v;
+  for (usize i = 0; i < 3; ++i) v[i] = static_cast<T>(jog_dir_[i]) * jog_duty_[i] * full;
+  control::HBridgeCommand cmd[3];
+  Vec3<T> applied{};
   T duty[3];
-  for (usize i = 0; i < 3; ++i) {
-    duty[i] = c.channel[i].command.brake
-                  ? static_cast<T>(0)
-                  : static_cast<T>(c.channel[i].command.duty) / static_cast<T>(bridges_[i].pwm_top);
-  }
+  output_stage(v, cmd, applied, duty);
   Fault<T> f =
       stall_.update(duty, raw_, dt_us, params_[ParamId::StallDutyPct] / static_cast<T>(100),
                     static_cast<u32>(params_[ParamId::StallMs]) * 1000u);
@@ -123,10 +162,7 @@ void WormController<T, Hal>::jog_cycle(u32 dt_us) {
     raise(f);
     return;
   }
-  for (usize i = 0; i < 3; ++i)
-    volts_[i] = control::motor_voltage(bridges_[i], c.channel[i].command);
-  const control::HBridgeCommand cmd[3] = {c.channel[0].command, c.channel[1].command,
-                                          c.channel[2].command};
+  volts_ = applied;
   hal_.write_bridges(cmd);
 }
 
@@ -149,7 +185,11 @@ template <typename T, typename Hal>
 bool WormController<T, Hal>::evaluate_target(u32 dt_us, T dt) {
   if (motion_.active()) {
     const T s = feed_.update(dt);
-    const T inc = s * static_cast<T>(dt_us) + tau_frac_us_;
+    // A phase starts at the first cycle that runs it, however long the command that started it
+    // took (checking a motion on the Mega takes many periods): tau advances one period at most.
+    const u32 adv_us = phase_fresh_ && dt_us > period_us_ ? period_us_ : dt_us;
+    phase_fresh_ = false;
+    const T inc = s * static_cast<T>(adv_us) + tau_frac_us_;
     const u32 whole = static_cast<u32>(inc);
     tau_us_ += whole;
     tau_frac_us_ = inc - static_cast<T>(whole);
@@ -193,15 +233,10 @@ void WormController<T, Hal>::position_cycle(u32 dt_us, T dt) {
       u[i] = math::clamp(paper_[i].step(a_set_[i], a_meas_[i], dt), -lim, lim);
     }
   }
-  const control::WormBridgeCommands c = control::worm_bridge_commands(bridges_, u);
+  control::HBridgeCommand cmd[3];
   Vec3<T> applied{};
   T duty[3];
-  for (usize i = 0; i < 3; ++i) {
-    applied[i] = control::motor_voltage(bridges_[i], c.channel[i].command);
-    duty[i] = c.channel[i].command.brake
-                  ? static_cast<T>(0)
-                  : static_cast<T>(c.channel[i].command.duty) / static_cast<T>(bridges_[i].pwm_top);
-  }
+  output_stage(u, cmd, applied, duty);
 
   Fault<T> f = check_following_error(a_set_, a_meas_, deg(params_[ParamId::FollowErrDeg]));
   if (!f.raised()) f = check_soft_limits(soft_, q_meas_, deg(params_[ParamId::SoftMarginDeg]));
@@ -210,7 +245,16 @@ void WormController<T, Hal>::position_cycle(u32 dt_us, T dt) {
                     static_cast<u32>(params_[ParamId::StallMs]) * 1000u);
   if (!f.raised()) f = stall;
   i16 ma[3] = {0, 0, 0};
-  if (collision_params_.use_current) hal_.read_currents(ma);
+  if (collision_params_.use_current) {
+    // The sense resistor carries the current only while ENABLE is high (in the off-time it
+    // returns through the diodes): the mean motor current is the reading over the duty.
+    hal_.read_currents(ma);
+    for (usize i = 0; i < 3; ++i) {
+      const T d = static_cast<T>(cmd[i].duty) / static_cast<T>(bridges_[i].pwm_top);
+      const T amps = d > static_cast<T>(0.05) ? static_cast<T>(ma[i]) / d : static_cast<T>(0);
+      ma[i] = static_cast<i16>(math::min(amps, static_cast<T>(32767)));
+    }
+  }
   const Fault<T> hit = collision_.update(applied, a_meas_, alpha_set_, ma, collision_params_, dt);
   if (!f.raised()) f = hit;
   if (f.raised()) {
@@ -218,8 +262,6 @@ void WormController<T, Hal>::position_cycle(u32 dt_us, T dt) {
     return;
   }
   volts_ = applied;
-  const control::HBridgeCommand cmd[3] = {c.channel[0].command, c.channel[1].command,
-                                          c.channel[2].command};
   hal_.write_bridges(cmd);
   progress(dt_us);
 }
