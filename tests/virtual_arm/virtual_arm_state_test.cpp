@@ -1,0 +1,125 @@
+// The virtual arm's states end to end: the calibration guard, jogging (and what the plant
+// reports while the L298N chops), feed hold and resume, stop, the emergency-stop latch, the
+// gripper with an object, and parameters kept across a controller restart.
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "arm_session.hpp"
+
+namespace tendril::sim {
+namespace {
+
+using test::ArmSession;
+
+TEST(VirtualArmState, MotionNeedsCalibration) {
+  ArmSession s(0, false);
+  const std::string r = s.reply("move 400 0 500 100");
+  EXPECT_EQ(r.rfind("error 405 not_calibrated", 0), 0u) << r;
+  EXPECT_EQ(s.reply("calibrate"), "ok");  // at rest in the calibration posture
+  EXPECT_EQ(s.reply("move 400 0 500 100"), "ok");
+  EXPECT_TRUE(s.run_until("event motion_complete", 5));
+}
+
+// Jogging at 50 % turns the motor forward at about half speed; with ENABLE chopped at 20 kHz
+// the plant reports the mean over a whole PWM period (positive, above the back-EMF), not the
+// off-time's -(Vs + 1.8 V).
+TEST(VirtualArmState, JogTurnsForwardAndThePlantReportsPwmMeans) {
+  ArmSession s;
+  EXPECT_EQ(s.reply("jog 2 + 50"), "ok");
+  s.run(0.3);
+  const AxisState& a = s.state().axis[1];
+  EXPECT_GT(a.axis_rad_s, 0.5);  // about half the unloaded 1.76 rad/s
+  EXPECT_LT(a.axis_rad_s, 1.2);
+  EXPECT_GT(a.terminal_v, a.back_emf_v);  // the motor is driven forward
+  EXPECT_GT(a.mean_current_a, 0.0);
+  EXPECT_NEAR(a.terminal_v, 0.5 * 22.6, 1.5);  // the drive map: half of full drive
+  EXPECT_EQ(s.reply("jog 2 0"), "ok");
+  s.run(1.0);
+  EXPECT_TRUE(s.motors_still());
+  EXPECT_TRUE(s.bridges_off());
+}
+
+TEST(VirtualArmState, FeedHoldAndResumeStayOnThePath) {
+  ArmSession s;
+  EXPECT_EQ(s.reply("move 475 0 450 100"), "ok");  // 1.5 s straight down
+  s.run(0.5);
+  s.realtime('!');
+  s.run(0.6);
+  EXPECT_EQ(s.controller().state(), protocol::State::Holding);
+  const double z = s.state().endpoint_m[2];
+  EXPECT_LT(z, 0.58);
+  EXPECT_GT(z, 0.47);
+  s.run(0.5);
+  EXPECT_NEAR(s.state().endpoint_m[2], z, 0.0005);  // held
+  EXPECT_NEAR(s.state().endpoint_m[0], 0.475, 0.001);
+  s.realtime('~');
+  ASSERT_TRUE(s.run_until("event motion_complete", 4));
+  EXPECT_NEAR(s.state().endpoint_m[2], 0.450, 0.001);
+  EXPECT_EQ(s.last_alarm(), "");
+}
+
+TEST(VirtualArmState, StopEndsTheMotionAtRest) {
+  ArmSession s;
+  EXPECT_EQ(s.reply("move 475 0 450 100"), "ok");
+  EXPECT_EQ(s.reply("move 475 100 450 100"), "ok");  // queued
+  s.run(0.5);
+  EXPECT_EQ(s.reply("stop"), "ok");
+  s.run(1.0);
+  EXPECT_EQ(s.controller().state(), protocol::State::Idle);
+  EXPECT_EQ(s.controller().queued(), 0u);
+  EXPECT_TRUE(s.motors_still());
+  EXPECT_TRUE(s.bridges_off());
+  EXPECT_GT(s.state().endpoint_m[2], 0.455);  // short of the first target
+  EXPECT_EQ(s.last_alarm(), "");
+}
+
+TEST(VirtualArmState, EstopLatchesUntilClear) {
+  ArmSession s;
+  EXPECT_EQ(s.reply("move 475 0 450 100"), "ok");
+  s.run(0.4);
+  s.realtime(0x18);
+  s.run(1.0);
+  EXPECT_EQ(s.last_alarm().rfind("event alarm 501", 0), 0u) << s.last_alarm();
+  EXPECT_TRUE(s.bridges_off());
+  EXPECT_TRUE(s.motors_still());
+  const std::string r = s.reply("move 400 0 500 100");
+  EXPECT_EQ(r.rfind("error 500", 0), 0u) << r;
+  EXPECT_EQ(s.reply("clear"), "ok");
+  EXPECT_EQ(s.controller().state(), protocol::State::Idle);
+  EXPECT_EQ(s.reply("move 400 0 500 100"), "ok");  // from where it stopped
+  EXPECT_TRUE(s.run_until("event motion_complete", 5));
+}
+
+TEST(VirtualArmState, GripperHoldsAnObjectAndItsMassLoadsTheArm) {
+  ArmSession s;
+  ASSERT_TRUE(s.plant().place_object(0.030, 0.25));
+  EXPECT_EQ(s.reply("gripper close"), "ok");
+  s.run(0.6);
+  EXPECT_NEAR(s.state().endpoint_mass_kg, 0.16 + 0.25, 1e-9);
+  EXPECT_EQ(s.reply("move 475 100 550 150"), "ok");
+  ASSERT_TRUE(s.run_until("event motion_complete", 5));
+  EXPECT_EQ(s.last_alarm(), "");
+  EXPECT_NEAR(s.state().endpoint_m[1], 0.100, 0.001);
+  EXPECT_EQ(s.reply("gripper open"), "ok");
+  s.run(0.6);
+  EXPECT_NEAR(s.state().endpoint_mass_kg, 0.16, 1e-9);  // released
+}
+
+TEST(VirtualArmState, ParametersSurviveAControllerRestart) {
+  ArmSession s;
+  EXPECT_EQ(s.reply("set pid2_kp 12.5"), "ok");
+  EXPECT_EQ(s.reply("set collision_v 6"), "ok");
+  s.arm().restart_controller();
+  s.run(0.2);
+  EXPECT_EQ(s.controller().state(), protocol::State::Uncalibrated);
+  bool seen = false;
+  for (const std::string& l : s.send("get pid2_kp"))
+    seen = seen || l.find("12.5") != std::string::npos;
+  EXPECT_TRUE(seen);
+  EXPECT_DOUBLE_EQ(s.controller().params()[controller::ParamId::CollisionV], 6.0);
+  EXPECT_DOUBLE_EQ(s.controller().params()[controller::ParamId::Pid1Kp], 20.0);  // default
+}
+
+}  // namespace
+}  // namespace tendril::sim
