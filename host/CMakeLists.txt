@@ -49,3 +49,6 @@ add_library(tendril_host
 target_include_directories(tendril_host PUBLIC include PRIVATE src)
 target_link_libraries(tendril_host PUBLIC tendril::core PRIVATE yaml-cpp)
 add_library(tendril::host ALIAS tendril_host)
+
+# The experiments on the virtual arm: a library of their own (experiments.cmake).
+include(experiments.cmake)

@@ -6,6 +6,7 @@ find_package(nlohmann_json REQUIRED)
 add_library(tendril_cli STATIC
   arm_select.cpp
   cmd_analyze.cpp
+  cmd_experiment.cpp
   cmd_fk.cpp
   cmd_ik.cpp
   cmd_info.cpp
@@ -29,6 +30,9 @@ add_library(tendril_cli STATIC
 target_include_directories(tendril_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(tendril_cli PUBLIC tendril::host tendril::core CLI11::CLI11
                       nlohmann_json::nlohmann_json)
+
+# `tendril experiment` runs the experiments on the virtual arm (host/experiments.cmake).
+target_link_libraries(tendril_cli PUBLIC tendril::experiments)
 
 add_executable(tendril main.cpp)
 target_link_libraries(tendril PRIVATE tendril_cli tendril::host tendril::core CLI11::CLI11

@@ -56,5 +56,6 @@ Command add_jacobian_command(CLI::App& app);
 Command add_profile_command(CLI::App& app);
 Command add_analyze_command(CLI::App& app);
 Command add_plan_command(CLI::App& app);
+Command add_experiment_command(CLI::App& app);
 
 }  // namespace tendril::cli

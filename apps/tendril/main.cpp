@@ -87,7 +87,7 @@ int run(int argc, char** argv) {
   const std::vector<Command> commands = {add_info_command(app), add_fk_command(app),
                                          add_ik_command(app), add_jacobian_command(app),
                                          add_profile_command(app), add_analyze_command(app),
-                                         add_plan_command(app)};
+                                         add_plan_command(app), add_experiment_command(app)};
 
   const std::vector<std::string> args = guard_negative_numbers(argc, argv);
   std::vector<const char*> ptrs;

@@ -33,3 +33,12 @@ target_compile_definitions(tendril_cli_lingxtend_test PRIVATE
   TENDRIL_CLI="$<TARGET_FILE:tendril>"
   TENDRIL_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
 add_dependencies(tendril_cli_lingxtend_test tendril)
+
+# `tendril experiment` end to end: a quick run's report, its JSON and the errors.
+tendril_add_test(tendril_cli_experiment_test
+  SOURCES cli_runner.cpp cli_experiment_test.cpp
+  LIBS nlohmann_json::nlohmann_json)
+target_compile_definitions(tendril_cli_experiment_test PRIVATE
+  TENDRIL_CLI="$<TARGET_FILE:tendril>"
+  TENDRIL_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
+add_dependencies(tendril_cli_experiment_test tendril)

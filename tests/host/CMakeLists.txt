@@ -13,3 +13,10 @@ tendril_add_test(analysis_test
   SOURCES analysis_volume_test.cpp analysis_workspace_test.cpp analysis_tracking_test.cpp
           analysis_lingxtend_test.cpp
   LIBS tendril::host)
+
+# The experiments on the virtual arm (host/experiments): the metrics and the collision timing on
+# synthetic series, and each experiment in its short form.
+tendril_add_test(experiment_metrics_test
+  SOURCES experiment_metrics_test.cpp experiment_detection_test.cpp
+  LIBS tendril::experiments)
+tendril_add_test(experiment_runs_test SOURCES experiment_runs_test.cpp LIBS tendril::experiments)
