@@ -129,9 +129,8 @@ class LingxtendWorkspace final : public WorkspaceModel {
       s.x_m = e.p_m[0];
       s.y_m = e.p_m[1];
       s.z_m = e.p_m[2];
-      const lingxtend::Endpoint<double> t = lingxtend::forward(m_, in_section(in, e));
-      s.section_u_m = t.p_m[0];
-      s.section_v_m = t.p_m[2];
+      s.section_u_m = section_x(in, e);
+      s.section_v_m = e.p_m[2];
       s.valid = true;
     }
   }
@@ -162,17 +161,17 @@ class LingxtendWorkspace final : public WorkspaceModel {
   }
 
  private:
-  // The inputs with the serial part turned about C's vertical axis (theta1 changed, or theta1
-  // and the sign of theta2) so that the tip lies in the plane y = e4: on the side of C it was
-  // on, ahead or behind, if a yaw within the ranges points there, otherwise on the other side.
-  // Nothing else changes, so the tip keeps its height and its horizontal distance from C. (For
-  // this arm the tip's direction from link d2 stays within 120 deg, so ahead is always
-  // possible; a tip that could be turned nowhere keeps its own inputs.)
-  lingxtend::Inputs<double> in_section(const lingxtend::Inputs<double>& in,
-                                       const lingxtend::Endpoint<double>& e) const {
+  // The section's x of a sample: its serial part turned about C's vertical axis (theta1
+  // changed, or theta1 and the sign of theta2) so that the tip lies in the plane y = e4, on the
+  // side of C it was on, ahead or behind, if a yaw within the ranges points there, otherwise on
+  // the other side. Nothing else changes, so the turned tip keeps its height and its
+  // horizontal distance from C, and lies that distance ahead of or behind C. (For this arm the
+  // tip's direction from link d2 stays within 120 deg, so ahead is always possible; a tip that
+  // could be turned nowhere keeps its own x.)
+  double section_x(const lingxtend::Inputs<double>& in,
+                   const lingxtend::Endpoint<double>& e) const {
     const double ax = e.p_m[0] - e.apex_m[0], ay = e.p_m[1] - e.apex_m[1];
     const double phi = wrap(std::atan2(ay, ax) - in[2]);  // the tip's direction from link d2
-    lingxtend::Inputs<double> q = in;
     const int first = ax < 0 ? 2 : 0;
     for (int k = 0; k < 4; ++k) {
       // (theta1, theta2) pointing ahead, ahead mirrored, behind, behind mirrored.
@@ -181,12 +180,11 @@ class LingxtendWorkspace final : public WorkspaceModel {
       const double t1 = wrap(turn + (c % 2 == 0 ? -phi : phi));
       const double t2 = c % 2 == 0 ? in[3] : -in[3];
       if (in_range(t1, m_.joint_rad[0]) && in_range(t2, m_.joint_rad[1])) {
-        q[2] = t1;
-        q[3] = t2;
-        break;
+        const double d = std::hypot(ax, ay);
+        return e.apex_m[0] + (c < 2 ? d : -d);
       }
     }
-    return q;
+    return e.p_m[0];
   }
 
   lingxtend::Model<double> m_;

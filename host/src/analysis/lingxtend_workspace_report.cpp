@@ -83,8 +83,8 @@ std::string lingxtend_paper_table(const lingxtend::Model<double>& m, const Works
                    " %. Table III's 1212 × 500 mm is the rail's length times the tip's height "
                    "range, a rectangle; the section reaches past the rail's ends at mid-height "
                    "and is shorter at the top and the bottom. The plane y = e4 is the "
-                   "workspace's plane of symmetry and its largest section parallel to the rail "
-                   "(docs/analysis.md)";
+                   "workspace's plane of symmetry, and its section is within 0.1 % of the "
+                   "largest parallel to the rail (docs/analysis.md)";
   }
   const double y_max_mm = r.max_abs_y_m * k_mm;
 

@@ -201,8 +201,8 @@ std::string workspace_report(const Arm& arm, const WorkspaceResult& r, const Rep
          "the rail), so there is no change of variables: the volume and the section's area are "
          "hit or miss, each point tested by the core's inverse kinematics, as the paper's own "
          "Monte Carlo does (random points kept when its IK reaches them). The voxels and pixels "
-         "of the samples are a check; they come out low, as the samples thin out towards the "
-         "workspace's ends.\n\n";
+         "of the samples are a check only: once fine enough to quote they come out low, as the "
+         "samples thin out towards the workspace's ends (docs/analysis.md).\n\n";
     s += lingxtend_paper_table(*m, r) + "\n";
   }
   s += "## Files\n\n";
