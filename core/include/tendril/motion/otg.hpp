@@ -120,7 +120,7 @@ inline CalculationError calculate(const Input<T, N>& in, Trajectory<T, N>& out) 
   for (usize i = 0; i < N; ++i) {
     if (sync && i != slowest) continue;
     const detail::AxisPlan<T>& p = plan[i];
-    detail::build(p.input, detail::halves(p.family, fastest[i].vp), fastest[i].cruise,
+    detail::build(p.input.start, detail::halves(p.family, fastest[i].vp), fastest[i].cruise,
                   out.axis[i]);
     out.duration = math::max(out.duration, out.axis[i].duration);
   }

@@ -194,6 +194,64 @@ struct EndMap {
   T dx_dy(T y) const { return dir * (root ? 2 * y : static_cast<T>(1)); }
 };
 
+// Relative width at which root solves stop (Newton's last step is far more precise).
+template <typename T>
+constexpr T root_tolerance() {
+  return static_cast<T>(2) * math::epsilon<T>();
+}
+
+// Absolute floor of a root solve's tolerance along `map`, against y = 0: a tiny fraction of
+// the velocity limit, or of its square root.
+template <typename T>
+inline T root_floor(const Family<T>& f, const EndMap<T>& map) {
+  const T eps = math::epsilon<T>();
+  return map.root ? eps * math::sqrt(eps * f.V) : eps * eps * f.V;
+}
+// Whether the family has a square-root end at breakpoint x on side dir (+1: right of x): a
+// peak acceleration is zero there. At vf on both sides; at c1 on the side where the first
+// change starts by undoing a0 (both when a0 = 0).
+template <typename T>
+inline bool root_end(const Family<T>& f, T x, T dir) {
+  if (x == f.vf) return true;
+  if (x == f.c1) return dir > 0 ? !(f.a0 > 0) : !(f.a0 < 0);
+  return false;
+}
+// The two velocity changes for a peak velocity vp, and the time they take.
+template <typename T>
+struct Halves {
+  VelocityChange<T> first;
+  VelocityChange<T> second;
+  T time;  // both changes, no cruise
+};
+
+template <typename T>
+inline Halves<T> halves(const Family<T>& f, T vp) {
+  Halves<T> h;
+  h.first = first_change(f, vp);
+  h.second = second_change(f, vp);
+  h.time = h.first.duration + h.second.duration;
+  return h;
+}
+
+template <typename T>
+inline void build(const AxisState<T>& start, const Halves<T>& h, T cruise, AxisProfile<T>& out) {
+  for (usize k = 0; k < 3; ++k) {
+    out.t[k] = h.first.t[k];
+    out.j[k] = h.first.j[k];
+    out.t[4 + k] = h.second.t[k];
+    out.j[4 + k] = h.second.j[k];
+  }
+  out.t[3] = cruise > 0 ? cruise : static_cast<T>(0);
+  out.j[3] = 0;
+  out.knot[0] = start;
+  out.duration = 0;
+  for (usize k = 0; k < AxisProfile<T>::k_phases; ++k) {
+    out.knot[k + 1] = integrate(out.knot[k], out.j[k], out.t[k]);
+    out.duration += out.t[k];
+    // The first change ends at zero acceleration; its rounding would grow over a long cruise.
+    if (k == 2) out.knot[3].a = 0;
+  }
+}
 }  // namespace detail
 }  // namespace motion
 }  // namespace tendril
