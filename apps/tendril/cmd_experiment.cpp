@@ -58,8 +58,11 @@ void circle_summary(const ex::CircleResult& c, Text& t, Json& j, std::vector<std
   for (std::size_t s = 0; s < c.shapes.size(); ++s) {
     for (std::size_t k = 0; k < c.configs.size(); ++k) {
       const ex::TrackingRun& r = c.run(s, k);
-      Json o{{"shape", r.shape.id}, {"config", r.config.id}, {"reply", r.reply},
-             {"completed", r.completed()}, {"alarm", r.alarm}};
+      Json o{{"shape", r.shape.id},
+             {"config", r.config.id},
+             {"reply", r.reply},
+             {"completed", r.completed()},
+             {"alarm", r.alarm}};
       o["true"] = stats_json(r.true_error);
       o["encoder"] = stats_json(r.encoder_error);
       o["path"] = stats_json(r.path_error);
@@ -67,8 +70,8 @@ void circle_summary(const ex::CircleResult& c, Text& t, Json& j, std::vector<std
       const std::string label = r.shape.id + " " + r.config.id;
       if (!r.completed()) {
         t.field(label, r.reply != "ok" ? r.reply : (r.alarm.empty() ? "did not finish" : r.alarm));
-        warn.push_back("tracking " + label + " did not complete: " +
-                       (r.reply != "ok" ? r.reply : r.alarm));
+        warn.push_back("tracking " + label +
+                       " did not complete: " + (r.reply != "ok" ? r.reply : r.alarm));
         continue;
       }
       t.field(label, fixed(r.true_error.rmse * 1e3, 2) + " / " + fixed(r.true_error.max * 1e3, 2) +
@@ -79,8 +82,7 @@ void circle_summary(const ex::CircleResult& c, Text& t, Json& j, std::vector<std
     if (q > 0) {
       t.field("  " + c.shapes[s].id + " ratio", fixed(q, 2) + "x (target >= 3x)");
       if (q < k_target_ratio)
-        warn.push_back(c.shapes[s].id + ": RMSE ratio " + fixed(q, 2) +
-                       "x, below the 3x target");
+        warn.push_back(c.shapes[s].id + ": RMSE ratio " + fixed(q, 2) + "x, below the 3x target");
     }
   }
   t.field("paper's XZ circle", c.xz.paper_refusal);
@@ -108,8 +110,11 @@ void collision_summary(const ex::CollisionResult& c, Text& t, Json& j,
   Json runs = Json::array();
   for (const ex::CollisionRun& r : c.runs) {
     const std::string label = r.scenario.id + " " + r.config.id;
-    Json o{{"scenario", r.scenario.id}, {"config", r.config.id}, {"contact", r.contact},
-           {"detected", r.detected}, {"alarm", r.alarm}};
+    Json o{{"scenario", r.scenario.id},
+           {"config", r.config.id},
+           {"contact", r.contact},
+           {"detected", r.detected},
+           {"alarm", r.alarm}};
     o["detection_ms"] = r.contact && r.detected ? Json(json_number(r.detection_s() * 1e3)) : Json();
     o["peak_force_n"] = json_number(r.peak_force_n);
     runs.push_back(o);
@@ -155,7 +160,8 @@ bool temporary_lines_in_force(const ex::Results& r) {
     for (const ex::LoopConfig& c : r.circle->configs) used.push_back({c, ex::Purpose::Tracking});
   if (r.hold) used.push_back({r.hold->config, ex::Purpose::Hold});
   if (r.collision)
-    for (const ex::LoopConfig& c : r.collision->configs) used.push_back({c, ex::Purpose::Collision});
+    for (const ex::LoopConfig& c : r.collision->configs)
+      used.push_back({c, ex::Purpose::Collision});
   if (r.repeatability) used.push_back({r.repeatability->config, ex::Purpose::Repeatability});
   for (const auto& [c, p] : used)
     for (const ex::SetupLine& l : ex::setup_lines(c, p))
@@ -187,8 +193,8 @@ Output run_experiment(const ExperimentState& st, const Arm& arm) {
   } catch (const an::OutputError& e) {
     throw CliError::input(e.what());
   } catch (const an::ToolError& e) {
-    throw CliError(k_code_tool_error, "tool_error", std::string(e.what()) + "; or pass --no-figures",
-                   k_exit_model);
+    throw CliError(k_code_tool_error, "tool_error",
+                   std::string(e.what()) + "; or pass --no-figures", k_exit_model);
   } catch (const ex::ExperimentError& e) {
     throw CliError::internal(std::string("experiment stopped: ") + e.what());
   }
@@ -204,8 +210,9 @@ Output run_experiment(const ExperimentState& st, const Arm& arm) {
   if (r.collision) collision_summary(*r.collision, t, j, out.warnings);
   if (r.repeatability) repeatability_summary(*r.repeatability, t, j);
   if (temporary_lines_in_force(r))
-    out.warnings.push_back("temporary thresholds were in force (listed in report.md): the "
-                           "numbers are provisional");
+    out.warnings.push_back(
+        "temporary thresholds were in force (listed in report.md): the "
+        "numbers are provisional");
   t.blank();
   t.numbers("elapsed", {r.elapsed_s}, 1, "s");
   t.field("report", (dir / "report.md").string());

@@ -58,9 +58,8 @@ TEST(CliExperiment, HoldQuickWritesTheReport) {
 
 TEST(CliExperiment, JsonSummary) {
   TempDir d("json");
-  const CliRun r =
-      run_tendril({"experiment", "collision", "--out", d.str(), "--quick", "--no-figures",
-                   "--json"});
+  const CliRun r = run_tendril(
+      {"experiment", "collision", "--out", d.str(), "--quick", "--no-figures", "--json"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const nlohmann::json j = r.json();
   EXPECT_EQ(j["schema"], "tendril.experiment/1");

@@ -13,8 +13,8 @@ namespace tendril::host::experiments {
 namespace {
 
 // The endpoint moves down at 0.2 m/s from z = 0.6005 m onto a table at z = 0.55 m (contact at
-// 0.2525 s, between two cycles); the controller latches an alarm at `alarm_s`; the currents and motors decay
-// 2 and 5 cycles later; the force is k d.
+// 0.2525 s, between two cycles); the controller latches an alarm at `alarm_s`; the currents and
+// motors decay 2 and 5 cycles later; the force is k d.
 CollisionRun synthetic(double period_s, double alarm_s) {
   CollisionRun r;
   r.scenario.id = "table";

@@ -19,11 +19,12 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// Bounds the quick runs must meet on the plant as the controller is tuned now.
-constexpr double k_max_circle_rmse_m = 0.040;   // Tendril's PID at 1 kHz, XY circle
-constexpr double k_max_hold_drift_m = 1e-6;     // the worm gears hold: under 1 um in 1 s
-constexpr double k_max_detection_s = 0.150;     // contact to outputs off at 1 kHz
-constexpr double k_max_rp_m = 0.005;            // repeatability with 0.1 deg backlash
+// Bounds the quick runs must meet (docs/experiments.md has the measured values).
+constexpr double k_max_circle_rmse_m = 0.001;  // Tendril's PID at 1 kHz, XY circle (0.19 mm)
+constexpr double k_min_rmse_ratio = 3;         // the paper's PD at 100 Hz over it (54x)
+constexpr double k_max_hold_drift_m = 1e-6;    // the worm gears hold: under 1 um in 1 s
+constexpr double k_max_detection_s = 0.020;    // contact to outputs off at 1 kHz (17.8 ms)
+constexpr double k_max_rp_m = 0.001;           // repeatability with 0.1 deg backlash
 
 class TempDir {
  public:
@@ -90,6 +91,12 @@ TEST(ExperimentRuns, CircleQuick) {
   EXPECT_LT(ours.true_error.rmse, k_max_circle_rmse_m);
   EXPECT_LE(ours.true_error.rmse, ours.true_error.max);
   EXPECT_LE(ours.path_error.rmse, ours.true_error.rmse + 1e-9);
+  const TrackingRun& pd = c.run(0, 0);
+  EXPECT_EQ(pd.config.id, "pd100");
+  ASSERT_TRUE(pd.completed()) << pd.alarm;
+  EXPECT_GT(pd.true_error.rmse, k_min_rmse_ratio * ours.true_error.rmse);
+  // The PD lags along the path more than it leaves it.
+  EXPECT_LT(pd.path_error.rmse, pd.true_error.rmse);
   // The XY circle drives axes 1 and 2 near their peaks of the analysis (1.450, 1.577 rad/s).
   EXPECT_GT(ours.peak_axis_rate_rad_s[0], 1.2);
   EXPECT_GT(ours.peak_axis_rate_rad_s[1], 1.2);

@@ -9,7 +9,9 @@ namespace tendril::host::experiments {
 
 namespace {
 
-Vec3d v3(const Vec3<double>& v) { return {v[0], v[1], v[2]}; }
+Vec3d v3(const Vec3<double>& v) {
+  return {v[0], v[1], v[2]};
+}
 
 bool starts_with(const std::string& s, const char* prefix) {
   return s.rfind(prefix, 0) == 0;
@@ -33,9 +35,13 @@ Bench::Bench(const sim::PlantParams& plant) {
   collect_output();  // the boot event
 }
 
-Bench::~Bench() { arm_->on_cycle(nullptr); }
+Bench::~Bench() {
+  arm_->on_cycle(nullptr);
+}
 
-double Bench::now_s() const { return static_cast<double>(arm_->now_us()) * 1e-6; }
+double Bench::now_s() const {
+  return static_cast<double>(arm_->now_us()) * 1e-6;
+}
 
 double Bench::period_s() const {
   return static_cast<double>(arm_->controller().loop_period_us()) * 1e-6;
@@ -53,9 +59,9 @@ void Bench::record(const sim::CycleView& v) {
   r.target_m = v3(c.endpoint_target_m());
   r.true_m = v3(s.endpoint_m);
   const Vec3<double>& a = c.axis_measured_rad();
-  r.encoder_m = v3(worm3dof::forward(
-                       model, worm3dof::joints_from_control(model, worm3dof::control_from_axis(a)))
-                       .p_m);
+  r.encoder_m = v3(
+      worm3dof::forward(model, worm3dof::joints_from_control(model, worm3dof::control_from_axis(a)))
+          .p_m);
   r.true_m_s = v3(s.endpoint_m_s);
   r.axis_set_rad = v3(c.axis_setpoint_rad());
   r.axis_enc_rad = v3(a);

@@ -18,7 +18,9 @@ namespace {
 using Path = controller::StoredPath<double>;
 using Trajectory = motion::CartesianTrajectory<double, controller::k_path_capacity>;
 
-Vec3d v3(const Vec3<double>& v) { return {v[0], v[1], v[2]}; }
+Vec3d v3(const Vec3<double>& v) {
+  return {v[0], v[1], v[2]};
+}
 
 Vec3d cross(const Vec3<double>& a, const Vec3<double>& b) {
   return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
@@ -214,8 +216,8 @@ XzChoice choose_xz_circle() {
 
 std::vector<ShapeSpec> tracking_shapes(const XzChoice& xz) {
   std::vector<ShapeSpec> s;
-  auto stored = [&](protocol::RunShape shape, const char* id, const char* title,
-                    const char* line, int a, int b) {
+  auto stored = [&](protocol::RunShape shape, const char* id, const char* title, const char* line,
+                    int a, int b) {
     Path p{};
     controller::stored_path(shape, p);
     ShapeSpec sp;
@@ -231,8 +233,8 @@ std::vector<ShapeSpec> tracking_shapes(const XzChoice& xz) {
          "run circle xy", 0, 1);
   stored(protocol::RunShape::CircleYz, "circle_yz", "YZ circle, r 150 mm (run circle yz)",
          "run circle yz", 1, 2);
-  stored(protocol::RunShape::Square, "square_yz", "YZ square, 200 mm (run square)", "run square",
-         1, 2);
+  stored(protocol::RunShape::Square, "square_yz", "YZ square, 200 mm (run square)", "run square", 1,
+         2);
   if (xz.radius_m > 0) {
     ShapeSpec sp;
     const int r_mm = static_cast<int>(std::lround(xz.radius_m * 1e3));

@@ -12,7 +12,9 @@ namespace {
 constexpr double k_current_off_a = 0.01;  // "decayed": below the ADC's 10 mA a count
 constexpr double k_still_rad_s = 1e-6;
 
-double norm3(const Vec3d& v) { return std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]); }
+double norm3(const Vec3d& v) {
+  return std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+}
 
 bool outputs_off(const CycleRecord& r) {
   return r.state == protocol::State::Alarm || r.state == protocol::State::Idle ||
@@ -93,11 +95,10 @@ std::vector<CollisionScenario> collision_scenarios() {
                "move 475 0 450 200"});
   // 60 degrees round the XY circle, where it runs at its full 471 mm/s.
   const double a = 3.14159265358979323846 / 3;
-  s.push_back({"branch",
-               "the XY circle into a branch (sphere of 25 mm radius on its path, 60 deg round)",
-               sim::sphere(Vec3<double>{{0.475 + 0.150 * std::cos(a), 0.150 * std::sin(a), 0.600}},
-                           0.025),
-               "run circle xy"});
+  s.push_back(
+      {"branch", "the XY circle into a branch (sphere of 25 mm radius on its path, 60 deg round)",
+       sim::sphere(Vec3<double>{{0.475 + 0.150 * std::cos(a), 0.150 * std::sin(a), 0.600}}, 0.025),
+       "run circle xy"});
   return s;
 }
 

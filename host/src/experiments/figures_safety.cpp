@@ -18,13 +18,14 @@ namespace text = analysis::text;
 const char* const k_colours[] = {"#1f77b4", "#ff7f0e", "#2ca02c"};
 
 // Three series per motor from one table, e.g. I1_a, I2_a, I3_a.
-std::string per_motor(const std::string& csv, const std::string& prefix,
-                      const std::string& suffix, const std::string& title, bool first) {
+std::string per_motor(const std::string& csv, const std::string& prefix, const std::string& suffix,
+                      const std::string& title, bool first) {
   std::string b;
   for (int i = 1; i <= 3; ++i)
     b += std::string(first && i == 1 ? "" : ", \\\n     ") + (first && i == 1 ? csv : "''") +
-         " using \"t_rel_s\":\"" + prefix + std::to_string(i) + suffix + "\" with lines lw 2 lc rgb '" +
-         k_colours[i - 1] + "' title " + gp_string(title + " " + std::to_string(i));
+         " using \"t_rel_s\":\"" + prefix + std::to_string(i) + suffix +
+         "\" with lines lw 2 lc rgb '" + k_colours[i - 1] + "' title " +
+         gp_string(title + " " + std::to_string(i));
   return b;
 }
 
@@ -37,9 +38,8 @@ std::string hold_body(const HoldResult& h) {
   b += "set xlabel 't from the cut (s)'\nset key outside right top\n";
   b += "set lmargin at screen 0.09\nset rmargin at screen 0.75\n";
   b += "set xrange [-0.3:" + text::sig(h.window_start_s() - h.cut_s + h.window_s, 6) + "]\n";
-  b += "set arrow from " + text::sig(h.window_start_s() - h.cut_s, 6) +
-       ", graph 0 to " + text::sig(h.window_start_s() - h.cut_s, 6) +
-       ", graph 1 nohead dt 2 lc rgb '#000000'\n";
+  b += "set arrow from " + text::sig(h.window_start_s() - h.cut_s, 6) + ", graph 0 to " +
+       text::sig(h.window_start_s() - h.cut_s, 6) + ", graph 1 nohead dt 2 lc rgb '#000000'\n";
   b += "set title 'A: true endpoint, distance from where it was at the cut'\nset ylabel 'um'\n";
   b += "plot " + csv +
        " using \"t_rel_s\":\"moved_since_cut_um\" with lines lw 2 lc rgb '#1f77b4' title "
@@ -95,12 +95,12 @@ std::string collision_body(const CollisionRun& r) {
 std::string repeatability_body(const RepeatabilityResult& r) {
   const RepeatabilitySeries& s = r.main;
   const std::string csv = gp_string(repeatability_csv(s));
-  std::string b =
-      "set multiplot layout 2,1 title " +
-      gp_string(std::to_string(s.completed) + " returns to one point, backlash " +
-                text::fixed(s.backlash_deg, 2) + " deg at each joint (cf. the LingXtend paper's "
-                "Fig. 16)") +
-      "\n";
+  std::string b = "set multiplot layout 2,1 title " +
+                  gp_string(std::to_string(s.completed) + " returns to one point, backlash " +
+                            text::fixed(s.backlash_deg, 2) +
+                            " deg at each joint (cf. the LingXtend paper's "
+                            "Fig. 16)") +
+                  "\n";
   b += "set xlabel 'trial'\nset key outside right top\nset ylabel 'um'\n";
   b += "set lmargin at screen 0.09\nset rmargin at screen 0.75\n";
   b += "set xrange [0.5:" + std::to_string(s.trials.size()) + ".5]\n";
@@ -119,7 +119,8 @@ std::string repeatability_body(const RepeatabilityResult& r) {
        " using \"trial\":\"dist_um\" with linespoints lw 2 pt 7 lc rgb '#1f77b4' title "
        "'true endpoint', \\\n     '' using \"trial\":\"enc_dist_um\" with linespoints lw "
        "1 pt 6 dt 2 lc rgb '#d62728' title 'encoder view', \\\n     " +
-       text::sig(s.true_rp.rp * 1e6, 6) + " with lines dt 2 lw 2 lc rgb '#000000' title 'RP (true)'\n";
+       text::sig(s.true_rp.rp * 1e6, 6) +
+       " with lines dt 2 lw 2 lc rgb '#000000' title 'RP (true)'\n";
   b += "unset multiplot\n";
   return b;
 }

@@ -28,7 +28,9 @@ std::string numbered(const char* prefix, int i, const std::string& suffix) {
   return s;
 }
 
-std::string col(const std::string& name) { return "column(\"" + name + "\")"; }
+std::string col(const std::string& name) {
+  return "column(\"" + name + "\")";
+}
 
 // A column during the shape phase only (NaN elsewhere, so gnuplot leaves a gap).
 std::string in_shape(const std::string& name) {
@@ -57,7 +59,8 @@ std::string path_body(const ShapeSpec& s, const std::vector<const TrackingRun*>&
                    " mm, max " + text::fixed(r->true_error.max * 1e3, 2) + " mm") +
          "\n";
     b += "plot " + csv + " using " + in_shape("plane_u_target_mm") + ":" +
-         in_shape("plane_v_target_mm") + " with lines lw 3 lc rgb '#999999' title 'commanded', \\\n";
+         in_shape("plane_v_target_mm") +
+         " with lines lw 3 lc rgb '#999999' title 'commanded', \\\n";
     b += "     '' using " + in_shape("plane_u_true_mm") + ":" + in_shape("plane_v_true_mm") +
          " with lines lw 1.5 lc rgb '#1f77b4' title 'measured (true endpoint)', \\\n";
     b += "     '' using " + in_shape("plane_u_encoder_mm") + ":" + in_shape("plane_v_encoder_mm") +
@@ -91,20 +94,24 @@ std::string velocity_body(const ShapeSpec& s, const std::vector<const TrackingRu
   const double limit = worm3dof::max_axis_speed_rad_s(worm3dof::default_model<double>());
   std::string b = "set multiplot layout " + std::to_string(runs.size() + 1) + ",1 title " +
                   gp_string(s.title + ": velocities (cf. the paper's Fig. 16B)") + "\n";
-  b += "set xlabel 't from the shape''s start (s)'\nset ylabel 'rad/s'\nset key outside right top\n";
+  b +=
+      "set xlabel 't from the shape''s start (s)'\nset ylabel 'rad/s'\nset key outside right top\n";
   b += "set lmargin at screen 0.08\nset rmargin at screen 0.75\n";
   const double d = runs.front()->shape_end_s - runs.front()->shape_start_s;
   b += "set xrange [0:" + text::sig(d, 6) + "]\n";
   for (const TrackingRun* r : runs) {
     const std::string csv = gp_string(tracking_csv(*r));
-    b += "set title " + gp_string(r->config.title + ": joint rates, measured (lines) and " +
-                                  "commanded (dashed)") + "\n";
+    b +=
+        "set title " +
+        gp_string(r->config.title + ": joint rates, measured (lines) and " + "commanded (dashed)") +
+        "\n";
     b += "plot ";
     for (int j = 1; j <= 4; ++j) {
       const std::string n = numbered("theta", j, "");
-      b += std::string(j > 1 ? ", \\\n     " : "") + (j > 1 ? "''" : csv) + " using \"t_rel_s\":" +
-           in_shape(n + "_rate_rad_s") + " with lines lw 2 lc rgb '" + k_colours[j - 1] +
-           "' title '" + n + "', \\\n     '' using \"t_rel_s\":" + in_shape(n + "_set_rate_rad_s") +
+      b += std::string(j > 1 ? ", \\\n     " : "") + (j > 1 ? "''" : csv) +
+           " using \"t_rel_s\":" + in_shape(n + "_rate_rad_s") + " with lines lw 2 lc rgb '" +
+           k_colours[j - 1] + "' title '" + n +
+           "', \\\n     '' using \"t_rel_s\":" + in_shape(n + "_set_rate_rad_s") +
            " with lines lw 1 dt 2 lc rgb '" + k_colours[j - 1] + "' notitle";
     }
     b += "\n";
@@ -113,8 +120,8 @@ std::string velocity_body(const ShapeSpec& s, const std::vector<const TrackingRu
   for (std::size_t k = 0; k < runs.size(); ++k) {
     const std::string csv = gp_string(tracking_csv(*runs[k]));
     for (int a = 1; a <= 3; ++a)
-      b += std::string(k + a > 1 ? ", \\\n     " : "") + csv + " using \"t_rel_s\":" +
-           in_shape(numbered("A", a, "_rate_rad_s")) + " with lines lw " +
+      b += std::string(k + a > 1 ? ", \\\n     " : "") + csv +
+           " using \"t_rel_s\":" + in_shape(numbered("A", a, "_rate_rad_s")) + " with lines lw " +
            (k == 0 ? "1 dt 2" : "2") + " lc rgb '" + k_colours[a - 1] + "' title " +
            gp_string(numbered("A", a, " " + runs[k]->config.id));
   }
@@ -131,7 +138,9 @@ std::string velocity_body(const ShapeSpec& s, const std::vector<const TrackingRu
 std::vector<std::string> write_circle_figures(const CircleResult& r,
                                               const std::filesystem::path& dir) {
   std::vector<std::string> files;
-  auto add = [&](const std::vector<std::string>& f) { files.insert(files.end(), f.begin(), f.end()); };
+  auto add = [&](const std::vector<std::string>& f) {
+    files.insert(files.end(), f.begin(), f.end());
+  };
   for (std::size_t s = 0; s < r.shapes.size(); ++s) {
     const std::vector<const TrackingRun*> runs = runs_of(r, s);
     if (runs.empty()) continue;

@@ -67,8 +67,7 @@ HoldResult run_hold_experiment(const HoldOptions& options) {
         continue;
       }
       h.drift_m = std::max(h.drift_m, distance(r.true_m, at_window->true_m));
-      h.encoder_drift_m =
-          std::max(h.encoder_drift_m, distance(r.encoder_m, at_window->encoder_m));
+      h.encoder_drift_m = std::max(h.encoder_drift_m, distance(r.encoder_m, at_window->encoder_m));
     }
   }
   if (!h.records.empty())

@@ -9,8 +9,12 @@ namespace tendril::host::experiments {
 
 namespace {
 
-Vec3d sub(const Vec3d& a, const Vec3d& b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
-double dot(const Vec3d& a, const Vec3d& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+Vec3d sub(const Vec3d& a, const Vec3d& b) {
+  return {a[0] - b[0], a[1] - b[1], a[2] - b[2]};
+}
+double dot(const Vec3d& a, const Vec3d& b) {
+  return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+}
 
 }  // namespace
 
@@ -114,8 +118,7 @@ Repeatability repeatability(std::span<const Vec3d> positions) {
 }
 
 std::optional<std::size_t> first_index(std::span<const double> values,
-                                       const std::function<bool(double)>& pred,
-                                       std::size_t from) {
+                                       const std::function<bool(double)>& pred, std::size_t from) {
   for (std::size_t k = from; k < values.size(); ++k)
     if (pred(values[k])) return k;
   return std::nullopt;

@@ -49,8 +49,7 @@ void rest_position(const std::vector<CycleRecord>& rec, double window_s, Vec3d& 
 
 }  // namespace
 
-RepeatabilitySeries run_repeatability_series(const RepeatabilityResult& setup,
-                                             double backlash_deg,
+RepeatabilitySeries run_repeatability_series(const RepeatabilityResult& setup, double backlash_deg,
                                              const std::function<void()>& trial_done) {
   RepeatabilitySeries s;
   s.backlash_deg = backlash_deg;

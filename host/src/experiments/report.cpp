@@ -20,9 +20,9 @@ using report::ms;
 using report::um;
 
 std::string setup_section(const Results& r) {
-  std::string s = "## Setup\n\nEvery run powers up a fresh virtual arm, calibrated at rest in the "
-                  "calibration posture, and sends these lines first:\n\n";
-  std::vector<std::pair<LoopConfig, Purpose>> seen;
+  std::string s =
+      "## Setup\n\nEvery run powers up a fresh virtual arm, calibrated at rest in the "
+      "calibration posture, and sends these lines first:\n\n";
   auto add = [&](const LoopConfig& c, Purpose p, const char* what) {
     s += "*" + c.title + ", " + what + ":*\n\n" + setup_markdown(setup_lines(c, p)) + "\n";
   };
@@ -32,8 +32,9 @@ std::string setup_section(const Results& r) {
   if (r.collision)
     for (const LoopConfig& c : r.collision->configs) add(c, Purpose::Collision, "collisions");
   if (r.repeatability) add(r.repeatability->config, Purpose::Repeatability, "repeatability");
-  s += "Lines marked **temporary** loosen a monitor that trips on normal motion of the plant as "
-       "the controller is tuned now; the numbers that depend on them are provisional.\n\n";
+  if (s.find("(**temporary**)") != std::string::npos)
+    s += "Lines marked **temporary** loosen a monitor that trips on normal motion of the plant "
+         "as the controller is tuned now; the numbers that depend on them are provisional.\n\n";
   return s;
 }
 
@@ -99,10 +100,10 @@ std::string paper_section(const Results& r) {
     rows.push_back({"repeatability (LingXtend IV.B)",
                     "LingXtend: 0.109 mm at the arm's end (20 trials, 150 mm/s); the worm-drive "
                     "paper reports none",
-                    s.completed >= 2 ? "RP " + um(s.true_rp.rp) + " with " +
-                                           text::fixed(s.backlash_deg, 2) + "° backlash (" +
-                                           std::to_string(s.completed) + " trials)"
-                                     : std::string("–"),
+                    s.completed >= 2
+                        ? "RP " + um(s.true_rp.rp) + " with " + text::fixed(s.backlash_deg, 2) +
+                              "° backlash (" + std::to_string(s.completed) + " trials)"
+                        : std::string("–"),
                     "a simulated plant, stated backlash and disturbances"});
   }
   return "## Paper vs Tendril\n\n" +
@@ -114,7 +115,8 @@ std::string paper_section(const Results& r) {
 std::string experiments_report(const Results& r, const RunOptions& options) {
   std::string s = "# Experiments on the virtual worm-drive arm\n\n";
   s += "Made by `" + options.command + "`" + (r.quick ? " (the short version, --quick)" : "") +
-       " in " + text::fixed(r.elapsed_s, 1) + " s. The controller that runs on the Arduino Mega "
+       " in " + text::fixed(r.elapsed_s, 1) +
+       " s. The controller that runs on the Arduino Mega "
        "(`core/include/tendril/controller/`) runs here on the simulated drive train "
        "(`sim/plant`, docs/simulation.md) behind the line protocol, in simulated time; the "
        "bench sends protocol lines as a host would and records every control cycle through "

@@ -13,9 +13,15 @@ namespace tendril::host::experiments::report {
 namespace md = analysis::md;
 namespace text = analysis::text;
 
-std::string mm(double m, int decimals) { return text::fixed(m * 1e3, decimals) + " mm"; }
-std::string um(double m, int decimals) { return text::fixed(m * 1e6, decimals) + " µm"; }
-std::string ms(double s, int decimals) { return text::fixed(s * 1e3, decimals) + " ms"; }
+std::string mm(double m, int decimals) {
+  return text::fixed(m * 1e3, decimals) + " mm";
+}
+std::string um(double m, int decimals) {
+  return text::fixed(m * 1e6, decimals) + " µm";
+}
+std::string ms(double s, int decimals) {
+  return text::fixed(s * 1e3, decimals) + " ms";
+}
 
 namespace {
 
@@ -93,8 +99,9 @@ std::string tracking_section(const CircleResult& r, bool figures) {
        "limits. The nearest feasible one keeps the centre and the 2 s a revolution and shrinks "
        "the radius, in 5 mm steps, until the controller's own trajectory check accepts it with "
        "the margin of the stored XY and YZ circles (their larger peak demand: " +
-       text::fixed(r.xz.reference_ratio * 100, 1) + " % of the limits): **r = " +
-       mm(r.xz.radius_m, 0) + "** (" + text::fixed(r.xz.peak_ratio * 100, 1) +
+       text::fixed(r.xz.reference_ratio * 100, 1) +
+       " % of the limits): **r = " + mm(r.xz.radius_m, 0) + "** (" +
+       text::fixed(r.xz.peak_ratio * 100, 1) +
        " %). The largest radius the check accepts at all is " + mm(r.xz.first_accepted_m, 0) +
        " (" + text::fixed(r.xz.first_accepted_ratio * 100, 1) +
        " %), too close to the motors' limit to leave anything for the feedback. The controller "
@@ -114,12 +121,11 @@ std::string tracking_section(const CircleResult& r, bool figures) {
 std::string hold_section(const HoldResult& h, bool figures) {
   std::string s = "## 2. Holding with the power off\n\n";
   s += "A fresh arm (" + h.config.title + ") carries " + text::fixed(h.payload_kg, 1) +
-       " kg at the endpoint and runs `" + h.move_line + "`; " +
-       text::fixed(h.cut_s, 3) +
+       " kg at the endpoint and runs `" + h.move_line + "`; " + text::fixed(h.cut_s, 3) +
        " s into the run, half-way along it, the 24 V supply goes off (`Plant::set_supply_on"
        "(false)`: the bridges source nothing, the currents decay through the diodes, the motors "
-       "coast). The drift is measured over a window of " + text::fixed(h.window_s, 1) +
-       " s that starts " + text::fixed(h.settle_s, 1) +
+       "coast). The drift is measured over a window of " +
+       text::fixed(h.window_s, 1) + " s that starts " + text::fixed(h.settle_s, 1) +
        " s after the motors stand still (the links ring out on the belts in between).\n\n";
   std::vector<std::vector<std::string>> rows = {
       {"motors at rest after the cut", h.came_to_rest ? ms(h.rest_s - h.cut_s) : "not within 3 s"},
@@ -180,19 +186,25 @@ std::string repeatability_section(const RepeatabilityResult& r, bool figures) {
   s += "As the LingXtend paper tests it (section IV.B: 20 trials at 150 mm/s, the spread of the "
        "reached positions) and ISO 9283 defines it: of the n positions P_j reached for one "
        "commanded point, the barycentre P̄, each distance l_j = |P_j − P̄|, their mean l̄ and "
-       "sample standard deviation S_l, and **RP = l̄ + 3 S_l**. The arm (" + r.config.title +
-       ") moves from the start (" + mm(r.start_m[0], 0) + ", " + mm(r.start_m[1], 0) + ", " +
-       mm(r.start_m[2], 0) + ") to the point (" + mm(r.point_m[0], 0) + ", " +
-       mm(r.point_m[1], 0) + ", " + mm(r.point_m[2], 0) + ") and back, " +
+       "sample standard deviation S_l, and **RP = l̄ + 3 S_l**. The arm (" +
+       r.config.title + ") moves from the start (" + mm(r.start_m[0], 0) + ", " +
+       mm(r.start_m[1], 0) + ", " + mm(r.start_m[2], 0) + ") to the point (" + mm(r.point_m[0], 0) +
+       ", " + mm(r.point_m[1], 0) + ", " + mm(r.point_m[2], 0) + ") and back, " +
        std::to_string(o.trials) + " times at " + text::fixed(r.speed_mm_s, 0) +
        " mm/s; each position is the true endpoint (the dial indicator) averaged over 50 ms at "
        "rest, 0.2 s after the motion ended, and beside it the encoder view.\n\n";
   s += "Assumptions (the plant is deterministic and has no sensor noise): **backlash " +
        text::fixed(o.backlash_deg, 2) +
        "° at each joint** (a dead band between gearbox and joint pulley, invisible to the "
-       "encoders); a seeded random force (seed " + std::to_string(o.seed) + ") uniform in a ball "
-       "of " + text::fixed(o.disturbance_n, 1) + " N on the endpoint during the move out and the "
-       "first " + text::fixed(o.release_s, 1) + " s of the return, standing for the varying "
+       "encoders); a seeded random force (seed " +
+       std::to_string(o.seed) +
+       ") uniform in a ball "
+       "of " +
+       text::fixed(o.disturbance_n, 1) +
+       " N on the endpoint during the move out and the "
+       "first " +
+       text::fixed(o.release_s, 1) +
+       " s of the return, standing for the varying "
        "friction and contact loads of a real arm, so that each trial takes up the backlash "
        "differently; the controller's in-position band (0.05° at the axes); the encoders' "
        "quantisation (0.0175° at the joint).\n\n";
@@ -211,8 +223,8 @@ std::string repeatability_section(const RepeatabilityResult& r, bool figures) {
                     ok ? um(x->encoder_rp.rp) : "–", ok ? um(x->accuracy_m) : "–",
                     x->alarm.empty() ? "none" : "`" + x->alarm + "`"});
   }
-  s += md::table({"backlash", "trials used", "RP (true)", "l̄", "S_l", "sd x, y, z",
-                  "RP (encoders)", "AP: barycentre − point", "alarm"},
+  s += md::table({"backlash", "trials used", "RP (true)", "l̄", "S_l", "sd x, y, z", "RP (encoders)",
+                  "AP: barycentre − point", "alarm"},
                  rows);
   s += "\n";
   s += figure("repeatability", "repeatability", figures);

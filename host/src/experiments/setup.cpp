@@ -3,11 +3,18 @@
 
 namespace tendril::host::experiments {
 
-LoopConfig paper_pd_100hz() { return {"pd100", "paper's PD at 100 Hz", 1, 100}; }
-LoopConfig tendril_pid_1khz() { return {"pid1k", "Tendril PID + feed-forward at 1 kHz", 0, 1000}; }
-LoopConfig tendril_pid_100hz() { return {"pid100", "Tendril PID + feed-forward at 100 Hz", 0, 100}; }
+LoopConfig paper_pd_100hz() {
+  return {"pd100", "paper's PD at 100 Hz", 1, 100};
+}
+LoopConfig tendril_pid_1khz() {
+  return {"pid1k", "Tendril PID + feed-forward at 1 kHz", 0, 1000};
+}
+LoopConfig tendril_pid_100hz() {
+  return {"pid100", "Tendril PID + feed-forward at 100 Hz", 0, 100};
+}
 
-std::vector<SetupLine> setup_lines(const LoopConfig& c, Purpose p) {
+std::vector<SetupLine> setup_lines(const LoopConfig& c,
+                                   Purpose /*no purpose needs lines of its own*/) {
   std::vector<SetupLine> s;
   s.push_back({"set controller " + std::to_string(c.controller),
                c.controller == 1 ? "the paper's PD (section 7.9)" : "Tendril's PID", false});
@@ -16,23 +23,32 @@ std::vector<SetupLine> setup_lines(const LoopConfig& c, Purpose p) {
                "the bench is the host, in process: it never falls silent, and sends nothing "
                "while it waits for a motion",
                false});
-  if (c.controller == 1)
-    s.push_back({"set follow_err_deg 90",
-                 "the paper's PD has no feed-forward and lags v / (K kp), past the 5 deg "
-                 "following-error limit at tracking speed; the paper's loop has no such monitor",
+  // The gains of each loop, as docs/controller.md tunes them on this plant (Tuning): the
+  // defaults are the 1 kHz PID's; the 100 Hz loops need their own.
+  auto gains = [&s](const char* name, const char* value, const std::string& why) {
+    for (int i = 1; i <= 3; ++i) {
+      std::string line = "set pid";
+      line += std::to_string(i);
+      line += std::string("_") + name + " " + value;
+      s.push_back({line, why, false});
+    }
+  };
+  if (c.controller == 1) {
+    const std::string why =
+        "the paper's PD tuned as a careful experimenter would (about 45 deg phase margin at "
+        "100 Hz)";
+    gains("kp", "10", why);
+    gains("kd", "0.05", why);
+    s.push_back({"set follow_err_deg 20",
+                 "the paper's PD has no feed-forward and lags v K_e / kp (2.2 deg on the "
+                 "circles); its loop has no following-error monitor",
                  false});
-  // Temporary: on the plant as it is tuned now, normal motion trips the collision monitor
-  // (514 after about 0.1 s at the 5 V default). Loosened until the tuning lands.
-  if (p == Purpose::Collision) {
-    s.push_back({"set collision_v 20",
-                 "the collision threshold above the residual of normal motion on the present "
-                 "plant tuning (up to about 13 V), so that only the obstacle trips it",
-                 true});
-  } else {
-    s.push_back({"set collision_v 44",
-                 "the collision monitor out of the way (its largest threshold): normal motion "
-                 "trips it at the 5 V default on the present plant tuning",
-                 true});
+  } else if (c.loop_hz == 100) {
+    const std::string why = "Tendril's PID tuned for 100 Hz";
+    gains("kp", "10", why);
+    gains("ki", "50", why);
+    gains("kd", "0.05", why);
+    gains("kff", "0.29", why);
   }
   return s;
 }

@@ -99,10 +99,9 @@ std::vector<std::string> write_circle_tables(const CircleResult& res,
                                              const std::filesystem::path& dir) {
   std::vector<std::string> files;
   CsvWriter s(dir / "circle_summary.csv",
-              {"shape", "config", "controller", "loop_hz", "reply", "completed", "alarm",
-               "samples", "rmse_true_mm", "max_true_mm", "rmse_encoder_mm", "max_encoder_mm",
-               "rmse_path_mm", "max_path_mm", "peak_A1_rad_s", "peak_A2_rad_s",
-               "peak_A3_rad_s"});
+              {"shape", "config", "controller", "loop_hz", "reply", "completed", "alarm", "samples",
+               "rmse_true_mm", "max_true_mm", "rmse_encoder_mm", "max_encoder_mm", "rmse_path_mm",
+               "max_path_mm", "peak_A1_rad_s", "peak_A2_rad_s", "peak_A3_rad_s"});
   for (const TrackingRun& r : res.runs) {
     s.text(r.shape.id).text(r.config.id).number(r.config.controller).number(r.config.loop_hz);
     s.text(r.reply).number(r.completed() ? 1 : 0).text(r.alarm);
@@ -113,7 +112,8 @@ std::vector<std::string> write_circle_tables(const CircleResult& res,
     s.end_row();
     if (r.records.empty()) continue;
     std::vector<double> phase(r.phase.begin(), r.phase.end()), path;
-    for (const CycleRecord& c : r.records) path.push_back(r.shape.geometry.distance_m(c.true_m) * 1e3);
+    for (const CycleRecord& c : r.records)
+      path.push_back(r.shape.geometry.distance_m(c.true_m) * 1e3);
     // The shape's commanded path in its own plane, for the figures.
     std::vector<double> u, v, tu, tv;
     for (const CycleRecord& c : r.records) {
@@ -162,10 +162,10 @@ std::vector<std::string> write_hold_tables(const HoldResult& h, const std::files
                     {{"moved_since_cut_um", drift},
                      {"drift_true_um", window_drift},
                      {"drift_encoder_um", window_encoder}});
-  CsvWriter s(dir / "hold_summary.csv",
-              {"payload_kg", "cut_s", "rest_after_cut_s", "came_to_rest", "coast_mm", "ring_um",
-               "window_s", "drift_um", "encoder_drift_um", "encoder_gap_mm", "alarm",
-               "alarm_after_cut_s"});
+  CsvWriter s(
+      dir / "hold_summary.csv",
+      {"payload_kg", "cut_s", "rest_after_cut_s", "came_to_rest", "coast_mm", "ring_um", "window_s",
+       "drift_um", "encoder_drift_um", "encoder_gap_mm", "alarm", "alarm_after_cut_s"});
   s.number(h.payload_kg).number(h.cut_s).number(h.rest_s - h.cut_s).number(h.came_to_rest);
   s.number(h.coast_m * 1e3).number(h.ring_m * 1e6).number(h.window_s).number(h.drift_m * 1e6);
   s.number(h.encoder_drift_m * 1e6).number(h.encoder_gap_m * 1e3).text(h.alarm);
@@ -196,7 +196,8 @@ std::vector<std::string> write_collision_tables(const CollisionResult& res,
     s.number(r.detected ? 1 : 0);
     if (r.contact && r.stopped) {
       s.number(r.outputs_off_s).number(r.detection_s() * 1e3);
-      s.number((r.currents_off_s - r.contact_s) * 1e3).number((r.motors_still_s - r.contact_s) * 1e3);
+      s.number((r.currents_off_s - r.contact_s) * 1e3)
+          .number((r.motors_still_s - r.contact_s) * 1e3);
     } else {
       s.empty().empty().empty().empty();
     }
@@ -225,10 +226,10 @@ std::vector<std::string> write_repeatability_tables(const RepeatabilityResult& r
   std::vector<std::string> files;
   for (const RepeatabilitySeries* s : all) {
     CsvWriter w(dir / repeatability_csv(*s),
-                {"backlash_deg", "trial", "completed", "force_x_n", "force_y_n", "force_z_n",
-                 "true_x_mm", "true_y_mm", "true_z_mm", "encoder_x_mm", "encoder_y_mm",
-                 "encoder_z_mm", "dev_x_um", "dev_y_um", "dev_z_um", "dist_um", "enc_dev_x_um",
-                 "enc_dev_y_um", "enc_dev_z_um", "enc_dist_um"});
+                {"backlash_deg", "trial",        "completed",    "force_x_n",    "force_y_n",
+                 "force_z_n",    "true_x_mm",    "true_y_mm",    "true_z_mm",    "encoder_x_mm",
+                 "encoder_y_mm", "encoder_z_mm", "dev_x_um",     "dev_y_um",     "dev_z_um",
+                 "dist_um",      "enc_dev_x_um", "enc_dev_y_um", "enc_dev_z_um", "enc_dist_um"});
     std::size_t used = 0;
     for (std::size_t j = 0; j < s->trials.size(); ++j) {
       const RepeatabilityTrial& t = s->trials[j];

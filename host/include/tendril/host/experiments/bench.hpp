@@ -32,20 +32,20 @@ class ExperimentError : public std::runtime_error {
 struct CycleRecord {
   double t_s = 0;  // arm time since power-up
   protocol::State state = protocol::State::Uncalibrated;
-  int fault_code = 0;      // the latched alarm's code, 0 for none
-  Vec3d target_m{};        // the controller's endpoint target this cycle
-  Vec3d true_m{};          // the plant's endpoint (its true state)
-  Vec3d encoder_m{};       // the endpoint as the controller sees it: FK of its encoder axes
-  Vec3d true_m_s{};        // the plant's endpoint velocity
-  Vec3d axis_set_rad{};    // the controller's drive-axis setpoints
-  Vec3d axis_enc_rad{};    // the drive axes from the encoders (the gearbox side of the belts)
-  Vec3d axis_true_rad{};   // the joint pulleys (the plant's true axes)
+  int fault_code = 0;     // the latched alarm's code, 0 for none
+  Vec3d target_m{};       // the controller's endpoint target this cycle
+  Vec3d true_m{};         // the plant's endpoint (its true state)
+  Vec3d encoder_m{};      // the endpoint as the controller sees it: FK of its encoder axes
+  Vec3d true_m_s{};       // the plant's endpoint velocity
+  Vec3d axis_set_rad{};   // the controller's drive-axis setpoints
+  Vec3d axis_enc_rad{};   // the drive axes from the encoders (the gearbox side of the belts)
+  Vec3d axis_true_rad{};  // the joint pulleys (the plant's true axes)
   Vec3d axis_true_rad_s{};
-  Vec3d motor_v{};         // the voltages the controller commands (0 with the outputs off)
-  Vec3d current_a{};       // armature currents
-  Vec3d motor_rad_s{};     // motor shaft speeds
-  Vec3d residual_v{};      // the collision monitor's filtered residuals
-  Vec3d contact_n{};       // the obstacles' force on the endpoint
+  Vec3d motor_v{};      // the voltages the controller commands (0 with the outputs off)
+  Vec3d current_a{};    // armature currents
+  Vec3d motor_rad_s{};  // motor shaft speeds
+  Vec3d residual_v{};   // the collision monitor's filtered residuals
+  Vec3d contact_n{};    // the obstacles' force on the endpoint
   bool supply_on = true;
 };
 
@@ -99,13 +99,13 @@ class Bench {
   std::unique_ptr<sim::VirtualArm> arm_;
   std::vector<CycleRecord> records_;
   bool recording_ = true;
-  std::string partial_;                 // output not yet ending in a newline
-  std::vector<std::string> replies_;    // final replies not yet taken
+  std::string partial_;               // output not yet ending in a newline
+  std::vector<std::string> replies_;  // final replies not yet taken
   std::vector<std::string> events_;
   std::string last_alarm_;
   std::string last_status_;
   std::string last_param_;
-  std::size_t events_taken_ = 0;        // events run_until_done has looked at
+  std::size_t events_taken_ = 0;  // events run_until_done has looked at
 };
 
 // The code of an "error CODE ..." or "event alarm CODE ..." line, 0 for anything else.

@@ -42,13 +42,13 @@ struct ShapeGeometry {
 };
 
 struct ShapeSpec {
-  std::string id;        // "circle_xy", "square_yz", "circle_xz_r125"
-  std::string title;     // "XY circle (run circle xy)"
-  std::string run_line;  // "run circle xy"; empty for a streamed shape
-  int plane[2] = {0, 1}; // the two coordinates (0 x, 1 y, 2 z) of its plane, for the figures
+  std::string id;         // "circle_xy", "square_yz", "circle_xz_r125"
+  std::string title;      // "XY circle (run circle xy)"
+  std::string run_line;   // "run circle xy"; empty for a streamed shape
+  int plane[2] = {0, 1};  // the two coordinates (0 x, 1 y, 2 z) of its plane, for the figures
   ShapeGeometry geometry;
   bool streamed = false;
-  double period_s = 2;   // the paper's 2 s a revolution (the square: its circles' speed)
+  double period_s = 2;  // the paper's 2 s a revolution (the square: its circles' speed)
 };
 
 // One shape on one configuration.
@@ -68,12 +68,12 @@ struct TrackingRun {
 
 // The nearest feasible XZ circle and how it was chosen.
 struct XzChoice {
-  double radius_m = 0;            // chosen
-  double peak_ratio = 0;          // the controller's check: largest demand / limit
-  double first_accepted_m = 0;    // the largest radius (5 mm steps) the check accepts at all
+  double radius_m = 0;          // chosen
+  double peak_ratio = 0;        // the controller's check: largest demand / limit
+  double first_accepted_m = 0;  // the largest radius (5 mm steps) the check accepts at all
   double first_accepted_ratio = 0;
-  double reference_ratio = 0;     // the stored XY and YZ circles' larger peak ratio
-  std::string paper_refusal;      // the controller's reply to `run circle xz`
+  double reference_ratio = 0;  // the stored XY and YZ circles' larger peak ratio
+  std::string paper_refusal;   // the controller's reply to `run circle xz`
 };
 
 struct CircleOptions {

@@ -25,10 +25,10 @@
 namespace tendril::host::experiments {
 
 struct CollisionScenario {
-  std::string id;     // "table", "branch"
+  std::string id;  // "table", "branch"
   std::string title;
   sim::Obstacle obstacle;
-  std::string line;   // the motion that runs into it
+  std::string line;  // the motion that runs into it
 };
 
 std::vector<CollisionScenario> collision_scenarios();
@@ -43,8 +43,8 @@ struct CollisionRun {
   std::vector<CycleRecord> records;
   std::vector<double> penetration;  // per record (m)
   bool contact = false;
-  double contact_s = 0;       // interpolated entry into the obstacle
-  double first_force_s = 0;   // the first cycle that saw a non-zero contact force
+  double contact_s = 0;      // interpolated entry into the obstacle
+  double first_force_s = 0;  // the first cycle that saw a non-zero contact force
   bool stopped = false;
   bool detected = false;      // stopped by an alarm (not by the motion ending)
   double outputs_off_s = 0;   // the first cycle after contact with every bridge off
@@ -53,7 +53,7 @@ struct CollisionRun {
   double peak_force_n = 0;
   double force_at_stop_n = 0;
   double max_penetration_m = 0;
-  std::string alarm;          // the alarm that stopped it
+  std::string alarm;  // the alarm that stopped it
   int alarm_code = 0;
 
   double detection_s() const { return outputs_off_s - contact_s; }

@@ -29,9 +29,9 @@ const char* kind_name(Kind k);  // "circle", ...
 std::optional<std::vector<Kind>> parse_kinds(std::string_view name);
 
 struct RunOptions {
-  bool quick = false;    // short versions, for the demo and the tests
-  bool figures = true;   // false: tables and report only (no gnuplot needed)
-  std::string command;   // the command line, for the report
+  bool quick = false;   // short versions, for the demo and the tests
+  bool figures = true;  // false: tables and report only (no gnuplot needed)
+  std::string command;  // the command line, for the report
 };
 
 struct Results {

@@ -31,8 +31,8 @@ struct HoldResult {
   LoopConfig config;
   double payload_kg = 1;
   std::string move_line;
-  double cut_s = 0;            // when the supply went off
-  double rest_s = 0;           // when every motor shaft had come to rest after it
+  double cut_s = 0;   // when the supply went off
+  double rest_s = 0;  // when every motor shaft had come to rest after it
   bool came_to_rest = false;
   double settle_s = 0.5;       // the belts' ring-out after rest, before the window
   double window_s = 0;         // the hold window, from rest_s + settle_s
@@ -41,11 +41,11 @@ struct HoldResult {
   double drift_m = 0;          // largest |p - p(window start)| in the window, true endpoint
   double encoder_drift_m = 0;  // the same as the encoders see it
   double window_start_s() const { return rest_s + settle_s; }
-  double encoder_gap_m = 0;    // |encoder view - true endpoint| at the end
-  std::string alarm;           // the alarm the controller raised ("" if none)
-  bool alarmed = false;        // the controller was in alarm at some cycle after the cut
+  double encoder_gap_m = 0;  // |encoder view - true endpoint| at the end
+  std::string alarm;         // the alarm the controller raised ("" if none)
+  bool alarmed = false;      // the controller was in alarm at some cycle after the cut
   double alarm_after_cut_s = 0;
-  std::string status_line;     // its status line at the end
+  std::string status_line;  // its status line at the end
   std::vector<CycleRecord> records;
 };
 

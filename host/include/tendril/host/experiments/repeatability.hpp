@@ -31,7 +31,7 @@
 namespace tendril::host::experiments {
 
 struct RepeatabilityOptions {
-  bool quick = false;          // 5 trials
+  bool quick = false;  // 5 trials
   std::size_t trials = 20;
   double backlash_deg = 0.1;
   double disturbance_n = 2.0;
@@ -62,13 +62,12 @@ struct RepeatabilityResult {
   Vec3d start_m{}, point_m{};
   double speed_mm_s = 150;
   RepeatabilityOptions options;
-  RepeatabilitySeries main;                      // with the backlash
-  std::vector<RepeatabilitySeries> reference;    // without it (empty with quick)
+  RepeatabilitySeries main;                    // with the backlash
+  std::vector<RepeatabilitySeries> reference;  // without it (empty with quick)
   std::vector<SetupLine> setup_extra;
 };
 
-RepeatabilitySeries run_repeatability_series(const RepeatabilityResult& setup,
-                                             double backlash_deg,
+RepeatabilitySeries run_repeatability_series(const RepeatabilityResult& setup, double backlash_deg,
                                              const std::function<void()>& trial_done);
 
 RepeatabilityResult run_repeatability_experiment(const RepeatabilityOptions& options);

@@ -18,9 +18,9 @@
 namespace tendril::host::experiments {
 
 struct LoopConfig {
-  std::string id;     // "pd100", "pid1k", "pid100"
-  std::string title;  // "paper's PD at 100 Hz"
-  int controller = 0; // the `controller` parameter: 0 Tendril PID, 1 the paper's PD
+  std::string id;      // "pd100", "pid1k", "pid100"
+  std::string title;   // "paper's PD at 100 Hz"
+  int controller = 0;  // the `controller` parameter: 0 Tendril PID, 1 the paper's PD
   int loop_hz = 1000;
 };
 
