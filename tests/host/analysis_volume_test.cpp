@@ -266,8 +266,13 @@ TEST(AnalysisVolume, SamplerAddsHitOrMissForAModelThatTestsMembership) {
   EXPECT_EQ(a.volume_hit_or_miss.points, 2000u);
   EXPECT_EQ(a.volume_hit_or_miss.hits, b.volume_hit_or_miss.hits);
   EXPECT_EQ(a.section_hit_or_miss.hits, b.section_hit_or_miss.hits);
-  // A model that cannot test membership gets none.
+  // A model that cannot test membership gets none, nor does a run that asks for none.
   EXPECT_FALSE(run(ParamShell(0.3, 0.5), 1000).has_membership);
+  o.max_membership_points = 0;
+  const WorkspaceResult c = sample_workspace(shell, o);
+  EXPECT_FALSE(c.has_membership);
+  EXPECT_EQ(c.volume_hit_or_miss.points, 0u);
+  EXPECT_EQ(c.membership_checked, 0u);
 }
 
 TEST(AnalysisVolume, HitOrMissStatesAnUncertaintyWithNoHitOrNoMiss) {

@@ -235,9 +235,8 @@ WorkspaceResult sample_workspace(const WorkspaceModel& model, const WorkspaceOpt
 
   // Hit or miss afterwards: as many points as samples, within the cap, for the volume and for
   // the section. The progress display counts them with the samples.
-  const bool membership = model.has_membership();
-  const std::uint64_t hm_points =
-      membership ? std::min(opt.samples, std::max<std::uint64_t>(opt.max_membership_points, 1)) : 0;
+  const bool membership = model.has_membership() && opt.max_membership_points > 0;
+  const std::uint64_t hm_points = membership ? std::min(opt.samples, opt.max_membership_points) : 0;
   const std::uint64_t work = opt.samples + hm_points * (section ? 2 : 1);
 
   const std::uint64_t n_chunks = (opt.samples + k_chunk - 1) / k_chunk;

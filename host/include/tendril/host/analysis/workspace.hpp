@@ -41,7 +41,7 @@ struct WorkspaceOptions {
   double max_pixels = 67108864;   // 2^26 bits: 8 MiB
   // Hit or miss (models with has_membership()): points drawn for the volume and again for the
   // section, as many as the samples but at most this many (a membership test costs micro-
-  // seconds, a forward-kinematics sample nanoseconds).
+  // seconds, a forward-kinematics sample nanoseconds); 0: no hit or miss.
   std::uint64_t max_membership_points = 262144;
   // Called from the calling thread about ten times a second with the samples done so far, and
   // once at the end; may be empty.
