@@ -54,9 +54,11 @@ void bm_workspace_fk(benchmark::State& state) {
 }
 
 // The whole sampler: random draw, FK, envelope, sums, voxel and pixel bitmaps, the pilot run
-// and the final counts. Items are samples; with threads = 1 the rate is per core.
+// and the final counts. Items are samples; with threads = 1 the rate is per core. The
+// hit-or-miss volume (an IK per point, a separate pass) is left out: this measures sampling.
 void bm_workspace_sampler(benchmark::State& state) {
   an::WorkspaceOptions opt;
+  opt.max_membership_points = 0;
   opt.samples = static_cast<std::uint64_t>(state.range(0));
   opt.threads = static_cast<unsigned>(state.range(1));
   const an::Arm& a = arm(state.range(2));
