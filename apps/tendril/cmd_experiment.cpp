@@ -155,16 +155,15 @@ void repeatability_summary(const ex::RepeatabilityResult& r, Text& t, Json& j) {
 }
 
 bool temporary_lines_in_force(const ex::Results& r) {
-  std::vector<std::pair<ex::LoopConfig, ex::Purpose>> used;
+  std::vector<ex::LoopConfig> used;
   if (r.circle)
-    for (const ex::LoopConfig& c : r.circle->configs) used.push_back({c, ex::Purpose::Tracking});
-  if (r.hold) used.push_back({r.hold->config, ex::Purpose::Hold});
+    for (const ex::LoopConfig& c : r.circle->configs) used.push_back({c});
+  if (r.hold) used.push_back({r.hold->config});
   if (r.collision)
-    for (const ex::LoopConfig& c : r.collision->configs)
-      used.push_back({c, ex::Purpose::Collision});
-  if (r.repeatability) used.push_back({r.repeatability->config, ex::Purpose::Repeatability});
-  for (const auto& [c, p] : used)
-    for (const ex::SetupLine& l : ex::setup_lines(c, p))
+    for (const ex::LoopConfig& c : r.collision->configs) used.push_back({c});
+  if (r.repeatability) used.push_back({r.repeatability->config});
+  for (const ex::LoopConfig& c : used)
+    for (const ex::SetupLine& l : ex::setup_lines(c))
       if (l.temporary) return true;
   return false;
 }

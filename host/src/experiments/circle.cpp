@@ -252,7 +252,7 @@ std::vector<ShapeSpec> tracking_shapes(const XzChoice& xz) {
 TrackingRun run_tracking(const ShapeSpec& shape, const LoopConfig& config,
                          const std::vector<SetupLine>& extra) {
   Bench b;
-  apply_setup(b, config, Purpose::Tracking, extra);
+  apply_setup(b, config, extra);
   TrackingRun r;
   r.shape = shape;
   r.config = config;
@@ -281,7 +281,7 @@ CircleResult run_circle_experiment(const CircleOptions& options) {
   std::size_t done = 0;
   {
     Bench b;
-    apply_setup(b, res.configs.back(), Purpose::Tracking);
+    apply_setup(b, res.configs.back());
     res.xz.paper_refusal = b.send("run circle xz");
   }
   if (options.progress) options.progress(++done, total);

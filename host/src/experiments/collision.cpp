@@ -108,7 +108,7 @@ CollisionRun run_collision(const CollisionScenario& s, const LoopConfig& c,
   r.scenario = s;
   r.config = c;
   Bench b;
-  apply_setup(b, c, Purpose::Collision, extra);
+  apply_setup(b, c, extra);
   r.threshold_v = b.param("collision_v");
   b.plant().add_obstacle(s.obstacle);
   b.clear_records();

@@ -19,7 +19,7 @@ HoldResult run_hold_experiment(const HoldOptions& options) {
   h.window_s = options.quick ? 1.0 : 10.0;
   h.move_line = "move 475 100 520 100";
   Bench b;
-  apply_setup(b, h.config, Purpose::Hold);
+  apply_setup(b, h.config);
   b.plant().set_payload_kg(h.payload_kg);
   b.run_for(0.3);  // the belts take up the payload
   b.clear_records();

@@ -55,7 +55,7 @@ RepeatabilitySeries run_repeatability_series(const RepeatabilityResult& setup, d
   s.backlash_deg = backlash_deg;
   const RepeatabilityOptions& o = setup.options;
   Bench b;
-  apply_setup(b, setup.config, Purpose::Repeatability, setup.setup_extra);
+  apply_setup(b, setup.config, setup.setup_extra);
   for (std::size_t a = 0; a < 3; ++a) b.plant().set_backlash_deg(a, backlash_deg);
   b.set_recording(false);
   b.send_ok(move_line(setup.start_m, setup.speed_mm_s));

@@ -1,6 +1,7 @@
 // The experiments' report.md (experiment.hpp): how the numbers were made, the setup lines, the
 // paper vs Tendril table, then one section per experiment and the list of files.
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "analysis/markdown.hpp"
@@ -22,16 +23,25 @@ using report::um;
 std::string setup_section(const Results& r) {
   std::string s =
       "## Setup\n\nEvery run powers up a fresh virtual arm, calibrated at rest in the "
-      "calibration posture, and sends these lines first:\n\n";
-  auto add = [&](const LoopConfig& c, Purpose p, const char* what) {
-    s += "*" + c.title + ", " + what + ":*\n\n" + setup_markdown(setup_lines(c, p)) + "\n";
+      "calibration posture, and sends the lines of its loop first:\n\n";
+  // Each loop once, with the experiments that use it.
+  std::vector<std::pair<LoopConfig, std::string>> loops;
+  auto use = [&](const LoopConfig& c, const char* what) {
+    for (auto& [loop, users] : loops)
+      if (loop.id == c.id) {
+        if (users.find(what) == std::string::npos) users += std::string(", ") + what;
+        return;
+      }
+    loops.push_back({c, what});
   };
   if (r.circle)
-    for (const LoopConfig& c : r.circle->configs) add(c, Purpose::Tracking, "tracking");
-  if (r.hold) add(r.hold->config, Purpose::Hold, "hold");
+    for (const LoopConfig& c : r.circle->configs) use(c, "tracking");
+  if (r.hold) use(r.hold->config, "hold");
   if (r.collision)
-    for (const LoopConfig& c : r.collision->configs) add(c, Purpose::Collision, "collisions");
-  if (r.repeatability) add(r.repeatability->config, Purpose::Repeatability, "repeatability");
+    for (const LoopConfig& c : r.collision->configs) use(c, "collisions");
+  if (r.repeatability) use(r.repeatability->config, "repeatability");
+  for (const auto& [c, users] : loops)
+    s += "*" + c.title + "* (" + users + "):\n\n" + setup_markdown(setup_lines(c)) + "\n";
   if (s.find("(**temporary**)") != std::string::npos)
     s += "Lines marked **temporary** loosen a monitor that trips on normal motion of the plant "
          "as the controller is tuned now; the numbers that depend on them are provisional.\n\n";

@@ -13,8 +13,7 @@ LoopConfig tendril_pid_100hz() {
   return {"pid100", "Tendril PID + feed-forward at 100 Hz", 0, 100};
 }
 
-std::vector<SetupLine> setup_lines(const LoopConfig& c,
-                                   Purpose /*no purpose needs lines of its own*/) {
+std::vector<SetupLine> setup_lines(const LoopConfig& c) {
   std::vector<SetupLine> s;
   s.push_back({"set controller " + std::to_string(c.controller),
                c.controller == 1 ? "the paper's PD (section 7.9)" : "Tendril's PID", false});
@@ -53,15 +52,22 @@ std::vector<SetupLine> setup_lines(const LoopConfig& c,
   return s;
 }
 
-void apply_setup(Bench& b, const LoopConfig& c, Purpose p, const std::vector<SetupLine>& extra) {
-  for (const SetupLine& l : setup_lines(c, p)) b.send_ok(l.line);
+void apply_setup(Bench& b, const LoopConfig& c, const std::vector<SetupLine>& extra) {
+  for (const SetupLine& l : setup_lines(c)) b.send_ok(l.line);
   for (const SetupLine& l : extra) b.send_ok(l.line);
 }
 
 std::string setup_markdown(const std::vector<SetupLine>& lines) {
+  // Consecutive lines with the same reason share one item.
   std::string s;
-  for (const SetupLine& l : lines)
-    s += "- `" + l.line + "`: " + l.why + (l.temporary ? " (**temporary**)" : "") + "\n";
+  for (std::size_t i = 0; i < lines.size();) {
+    std::size_t j = i;
+    std::string item = "- ";
+    for (; j < lines.size() && lines[j].why == lines[i].why; ++j)
+      item += std::string(j > i ? ", " : "") + "`" + lines[j].line + "`";
+    s += item + ": " + lines[i].why + (lines[i].temporary ? " (**temporary**)" : "") + "\n";
+    i = j;
+  }
   return s;
 }
 

@@ -6,8 +6,8 @@
 //   pid1k   Tendril's PID with velocity and acceleration feed-forward at 1 kHz
 //   pid100  Tendril's PID at 100 Hz (the loop rate's share of the difference)
 //
-// Lines marked temporary loosen a monitor that trips on the plant as it is tuned now; they
-// are listed in every report and go once the controller's tuning for this plant lands.
+// A line marked temporary would loosen a monitor while the controller's tuning for the plant
+// is unfinished; reports flag them. None is in force now.
 #pragma once
 
 #include <string>
@@ -34,18 +34,13 @@ struct SetupLine {
   bool temporary = false;
 };
 
-// Which experiment a run belongs to: the collision experiment keeps the collision monitor
-// armed, the others may loosen it.
-enum class Purpose { Tracking, Hold, Collision, Repeatability };
+// What every run sends after power-up on this configuration: its structure, rate and gains,
+// the link watchdog off (the bench is the host, in process, and never falls silent), and for
+// the paper's PD the following-error limit it never had.
+std::vector<SetupLine> setup_lines(const LoopConfig& c);
 
-// What every run sends after power-up, for this configuration and purpose: its structure and
-// rate, the link watchdog off (the bench is the host, in process, and never falls silent), the
-// paper's PD without the monitors it never had, and the temporary thresholds.
-std::vector<SetupLine> setup_lines(const LoopConfig& c, Purpose p);
-
-// Sends setup_lines(c, p) (and `extra` after them); throws ExperimentError on a refusal.
-void apply_setup(Bench& b, const LoopConfig& c, Purpose p,
-                 const std::vector<SetupLine>& extra = {});
+// Sends setup_lines(c) (and `extra` after them); throws ExperimentError on a refusal.
+void apply_setup(Bench& b, const LoopConfig& c, const std::vector<SetupLine>& extra = {});
 
 // The lines as a Markdown list for a report, temporary ones marked.
 std::string setup_markdown(const std::vector<SetupLine>& lines);
