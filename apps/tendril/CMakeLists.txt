@@ -4,7 +4,16 @@ find_package(CLI11 REQUIRED)
 find_package(nlohmann_json REQUIRED)
 
 add_library(tendril_cli STATIC
+  arm_cli.cpp
+  arm_link.cpp
+  arm_motion.cpp
+  arm_params.cpp
+  arm_record.cpp
   arm_select.cpp
+  arm_send.cpp
+  arm_status.cpp
+  arm_teleop.cpp
+  arm_teleop_keys.cpp
   cmd_analyze.cpp
   cmd_experiment.cpp
   cmd_fk.cpp
@@ -28,8 +37,8 @@ add_library(tendril_cli STATIC
   plan_rotate_about.cpp
   posture.cpp)
 target_include_directories(tendril_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(tendril_cli PUBLIC tendril::host tendril::core CLI11::CLI11
-                      nlohmann_json::nlohmann_json)
+target_link_libraries(tendril_cli PUBLIC tendril::virtual_arm tendril::host tendril::core
+                      CLI11::CLI11 nlohmann_json::nlohmann_json)
 
 # `tendril experiment` runs the experiments on the virtual arm (host/experiments.cmake).
 target_link_libraries(tendril_cli PUBLIC tendril::experiments)

@@ -7,6 +7,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "arm_commands.hpp"
 #include "command.hpp"
 #include "error.hpp"
 #include "numbers.hpp"
@@ -83,11 +84,13 @@ int run(int argc, char** argv) {
   app.require_subcommand(1);
   app.footer(
       "Exit codes: 0 ok, 1 usage or input error, 2 kinematic or motion failure, 3 model file "
-      "error, 4 internal error. Details in docs/cli.md.");
-  const std::vector<Command> commands = {add_info_command(app), add_fk_command(app),
-                                         add_ik_command(app), add_jacobian_command(app),
-                                         add_profile_command(app), add_analyze_command(app),
-                                         add_plan_command(app), add_experiment_command(app)};
+      "error, 4 internal error, 5 refused by the arm or an alarm, 6 link error, 130 interrupted. "
+      "Details in docs/cli.md.");
+  std::vector<Command> commands = {add_info_command(app), add_fk_command(app),
+                                   add_ik_command(app), add_jacobian_command(app),
+                                   add_profile_command(app), add_analyze_command(app),
+                                   add_plan_command(app), add_experiment_command(app)};
+  for (Command& c : add_arm_commands_to_main(app)) commands.push_back(std::move(c));
 
   const std::vector<std::string> args = guard_negative_numbers(argc, argv);
   std::vector<const char*> ptrs;
@@ -105,7 +108,7 @@ int run(int argc, char** argv) {
     if (!c.app->parsed()) continue;
     const Output out = c.run(select_arm(c.common->arm));
     for (const std::string& w : out.warnings) report_warning(w);
-    if (c.common->json)
+    if (c.common->json && !out.json.is_null())
       std::cout << dump(out.json) << '\n';
     else
       std::cout << out.text;

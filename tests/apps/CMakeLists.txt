@@ -34,6 +34,19 @@ target_compile_definitions(tendril_cli_lingxtend_test PRIVATE
   TENDRIL_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
 add_dependencies(tendril_cli_lingxtend_test tendril)
 
+# The arm commands in this process on the simulated arm (several commands on one arm), the
+# teleop keys, and the program itself without --port.
+tendril_add_test(tendril_cli_arm_test
+  SOURCES cli_arm_commands_test.cpp cli_arm_tools_test.cpp cli_arm_keys_test.cpp
+  LIBS tendril_cli nlohmann_json::nlohmann_json)
+tendril_add_test(tendril_cli_arm_program_test
+  SOURCES cli_runner.cpp cli_arm_program_test.cpp
+  LIBS nlohmann_json::nlohmann_json)
+target_compile_definitions(tendril_cli_arm_program_test PRIVATE
+  TENDRIL_CLI="$<TARGET_FILE:tendril>"
+  TENDRIL_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
+add_dependencies(tendril_cli_arm_program_test tendril)
+
 # `tendril experiment` end to end: a quick run's report, its JSON and the errors.
 tendril_add_test(tendril_cli_experiment_test
   SOURCES cli_runner.cpp cli_experiment_test.cpp
