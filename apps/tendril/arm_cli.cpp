@@ -36,23 +36,21 @@ void add_port_options(CLI::App& cmd, ArmCommonOptions& opt) {
                  "Serial port of the controller (/dev/ttyACM0, a tendril-sim pty); without it, "
                  "a simulated arm in this process")
       ->type_name("PATH");
-  cmd.add_option("--baud", opt.port.baud, "Line speed in bit/s (default 115200)")
-      ->type_name("N");
+  cmd.add_option("--baud", opt.port.baud, "Line speed in bit/s (default 115200)")->type_name("N");
   cmd.add_option("--timeout", opt.port.timeout_s,
                  "Longest wait for a reply from the controller in seconds (default 5)")
       ->type_name("S");
   cmd.add_flag("--checksum", opt.port.checksum,
                "Send every line with a *HH checksum (the controller then checksums its own)");
-  cmd.add_flag("--json", opt.common.json, "Print one JSON object on stdout (schema in docs/cli.md)");
+  cmd.add_flag("--json", opt.common.json,
+               "Print one JSON object on stdout (schema in docs/cli.md)");
 }
 
 std::vector<ArmCommand> add_arm_commands(CLI::App& app) {
-  return {add_arm_status_command(app),  add_arm_calibrate_command(app),
-          add_arm_move_command(app),    add_arm_joints_command(app),
-          add_arm_jog_command(app),     add_arm_run_command(app),
-          add_arm_gripper_command(app), add_arm_stop_command(app),
-          add_arm_clear_command(app),   add_arm_estop_command(app),
-          add_arm_params_command(app),  add_arm_send_command(app),
+  return {add_arm_status_command(app),  add_arm_calibrate_command(app), add_arm_move_command(app),
+          add_arm_joints_command(app),  add_arm_jog_command(app),       add_arm_run_command(app),
+          add_arm_gripper_command(app), add_arm_stop_command(app),      add_arm_clear_command(app),
+          add_arm_estop_command(app),   add_arm_params_command(app),    add_arm_send_command(app),
           add_arm_record_command(app),  add_arm_teleop_command(app)};
 }
 

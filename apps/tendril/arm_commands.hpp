@@ -28,9 +28,9 @@ class KeySource;
 
 // Where an arm command reads and writes, and how it learns of Ctrl-C.
 struct ArmIo {
-  std::ostream* out = nullptr;  // results and live reports (stdout)
-  std::ostream* err = nullptr;  // notices, warnings, progress (stderr)
-  bool progress = false;        // err is a terminal: show progress on one rewritten line
+  std::ostream* out = nullptr;        // results and live reports (stdout)
+  std::ostream* err = nullptr;        // notices, warnings, progress (stderr)
+  bool progress = false;              // err is a terminal: show progress on one rewritten line
   std::function<bool()> interrupted;  // true once Ctrl-C or SIGTERM arrived
   KeySource* keys = nullptr;          // teleop's keys (nullptr: the terminal on stdin)
   bool terminal = false;              // out is a terminal (teleop: one rewritten status line)

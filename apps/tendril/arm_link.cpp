@@ -62,8 +62,8 @@ struct ArmLink::Stream : link::ByteStream {
   }
   // Runs the arm up to the wall clock's present.
   void catch_up() {
-    const auto elapsed = std::chrono::duration_cast<std::chrono::microseconds>(
-        SteadyClock::now() - wall_origin);
+    const auto elapsed =
+        std::chrono::duration_cast<std::chrono::microseconds>(SteadyClock::now() - wall_origin);
     const u64 target = arm_origin_us + static_cast<u64>(std::max<i64>(0, elapsed.count()));
     if (target > arm.now_us()) arm.advance_to(target);
   }

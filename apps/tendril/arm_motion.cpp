@@ -116,8 +116,8 @@ Output run_motion(const MotionState& st, MotionKind kind, ArmContext& ctx) {
     if (!st.speed.empty())
       line += " " + num(parse_number(st.speed, move ? "--speed MM_S" : "--speed DEG_S"));
     what = line;
-    target_json = Json::array({json_number(target[0]), json_number(target[1]),
-                               json_number(target[2])});
+    target_json =
+        Json::array({json_number(target[0]), json_number(target[1]), json_number(target[2])});
   }
   send_motion(ctx, line);
 
@@ -166,16 +166,15 @@ ArmCommand motion_command(CLI::App& app, MotionKind kind) {
   auto st = std::make_shared<MotionState>();
   CLI::App* cmd = nullptr;
   if (kind == MotionKind::Move) {
-    cmd = app.add_subcommand("move",
-                             "Straight line to X Y Z (mm); waits for the arm to get there");
+    cmd = app.add_subcommand("move", "Straight line to X Y Z (mm); waits for the arm to get there");
     cmd->add_option("target", st->values, "X Y Z: endpoint target in mm, base frame")
         ->type_name("MM");
     cmd->add_option("--speed", st->speed,
                     "Endpoint speed in mm/s (default: the controller's speed_mm_s)")
         ->type_name("MM_S");
   } else if (kind == MotionKind::Joints) {
-    cmd = app.add_subcommand(
-        "joints", "Joint move to T1 T2 T3 (deg); waits for the arm to get there");
+    cmd = app.add_subcommand("joints",
+                             "Joint move to T1 T2 T3 (deg); waits for the arm to get there");
     cmd->add_option("angles", st->values, "T1 T2 T3: joint targets theta1..theta3 in degrees")
         ->type_name("DEG");
     cmd->add_option("--speed", st->speed,
@@ -224,8 +223,8 @@ Output run_jog(const JogState& st, ArmContext& ctx) {
   } else if (dir == "0") {
     sentence = "motor " + motor + " stopped";
   } else {
-    sentence = "motor " + motor + " jogging " + dir +
-               "; 'tendril jog " + motor + " 0' or 'tendril stop' stops it, and the controller "
+    sentence = "motor " + motor + " jogging " + dir + "; 'tendril jog " + motor +
+               " 0' or 'tendril stop' stops it, and the controller "
                "does after link_timeout_ms of host silence";
   }
   const ArmStatus s = ctx.link.status();
@@ -343,8 +342,9 @@ double wait_motion_complete(ArmContext& ctx, const std::string& what) {
       }
       if (name == "boot") {
         clear_progress(ctx);
-        throw coded_error(920, "link_error",
-                          what + ": the controller on " + link.name() + " restarted (" + line + ")");
+        throw coded_error(
+            920, "link_error",
+            what + ": the controller on " + link.name() + " restarted (" + line + ")");
       }
     }
     if (ctx.interrupted()) interrupted_stop(ctx, what);
@@ -383,9 +383,10 @@ ArmCommand add_arm_calibrate_command(CLI::App& app) {
       "Reset the encoders: the arm must stand still at the calibration posture (0, 90, -90) deg",
       [](const SimpleState&, ArmContext& ctx) {
         ctx.link.command("calibrate");
-        return state_answer(ctx, "tendril.arm_calibrate/1",
-                            "calibrated: the encoders read the calibration posture (0, 90, -90) deg",
-                            ctx.link.status());
+        return state_answer(
+            ctx, "tendril.arm_calibrate/1",
+            "calibrated: the encoders read the calibration posture (0, 90, -90) deg",
+            ctx.link.status());
       });
 }
 
@@ -395,19 +396,18 @@ ArmCommand add_arm_gripper_command(CLI::App& app) {
                           const std::string word(trim(st.word));
                           ctx.link.command("gripper " + word);
                           const ArmStatus s = ctx.link.status();
-                          return state_answer(ctx, "tendril.arm_gripper/1",
-                                              "gripper " + s.grip, s);
+                          return state_answer(ctx, "tendril.arm_gripper/1", "gripper " + s.grip, s);
                         });
 }
 
 ArmCommand add_arm_stop_command(CLI::App& app) {
-  return simple_command(
-      app, "stop", "Controlled stop: decelerate along the path, clear the queue",
-      [](const SimpleState&, ArmContext& ctx) {
-        ctx.link.command("stop");
-        const ArmStatus s = wait_stopped(ctx);
-        return state_answer(ctx, "tendril.arm_stop/1", "stopped (" + s.state + ")", s);
-      });
+  return simple_command(app, "stop", "Controlled stop: decelerate along the path, clear the queue",
+                        [](const SimpleState&, ArmContext& ctx) {
+                          ctx.link.command("stop");
+                          const ArmStatus s = wait_stopped(ctx);
+                          return state_answer(ctx, "tendril.arm_stop/1",
+                                              "stopped (" + s.state + ")", s);
+                        });
 }
 
 ArmCommand add_arm_clear_command(CLI::App& app) {
@@ -417,10 +417,9 @@ ArmCommand add_arm_clear_command(CLI::App& app) {
         const ArmStatus was = ctx.link.status();
         ctx.link.command("clear");
         const ArmStatus s = ctx.link.status();
-        return state_answer(ctx, "tendril.arm_clear/1",
-                            was.fault == "none" ? "no alarm was latched"
-                                                : "alarm " + was.fault + " cleared",
-                            s);
+        return state_answer(
+            ctx, "tendril.arm_clear/1",
+            was.fault == "none" ? "no alarm was latched" : "alarm " + was.fault + " cleared", s);
       });
 }
 

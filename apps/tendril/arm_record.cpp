@@ -128,8 +128,9 @@ Output run_record(const RecordState& st, ArmContext& ctx) {
   const double start = link.now_s();
   if (sim::VirtualArm* arm = link.virtual_arm()) {
     if (!st.rate_hz.empty())
-      out.warnings.push_back("--rate: the built-in simulated arm is recorded at every control "
-                             "cycle");
+      out.warnings.push_back(
+          "--rate: the built-in simulated arm is recorded at every control "
+          "cycle");
     const worm3dof::Model<double> model = worm3dof::default_model<double>();
     arm->on_cycle([&csv, model](const sim::CycleView& v) {
       const protocol::StatusReport<double> s = v.controller.status();
@@ -144,10 +145,9 @@ Output run_record(const RecordState& st, ArmContext& ctx) {
   } else {
     const double capacity = link.options().baud / k_report_bits;
     if (rate > capacity)
-      out.warnings.push_back("--rate " + num(rate) + " Hz: at " +
-                             std::to_string(link.options().baud) +
-                             " baud the link carries at most " + fixed(capacity, 0) +
-                             " status reports per second");
+      out.warnings.push_back(
+          "--rate " + num(rate) + " Hz: at " + std::to_string(link.options().baud) +
+          " baud the link carries at most " + fixed(capacity, 0) + " status reports per second");
     guard.listener = link.add_status_listener([&csv](const link::StatusFields& f) {
       const ArmStatus s = ArmStatus::from(f);
       csv.row(s.t_s, s.state, s.target_q_deg.data(), s.q_deg.data(), s.target_p_mm.data(),

@@ -89,8 +89,9 @@ ArmCommand add_arm_send_command(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand(
       "send",
       "Send raw protocol lines (one per argument) and print every line the controller sends");
-  cmd->add_option("lines", st->lines, "Requests, e.g. 'get kp' 'move 400 0 500'; ? ! ~ ^X are "
-                                      "sent as real-time bytes")
+  cmd->add_option("lines", st->lines,
+                  "Requests, e.g. 'get kp' 'move 400 0 500'; ? ! ~ ^X are "
+                  "sent as real-time bytes")
       ->type_name("LINE");
   cmd->add_option("--listen", st->listen_s,
                   "After the last reply, keep printing status and event lines for S seconds")

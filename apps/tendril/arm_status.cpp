@@ -40,10 +40,9 @@ struct StatusState {
 };
 
 Output watch(const StatusState& st, ArmContext& ctx) {
-  const double hz =
-      st.watch_hz.empty() || trim(st.watch_hz.front()).empty()
-          ? k_default_watch_hz
-          : parse_number(st.watch_hz.front(), "--watch HZ");
+  const double hz = st.watch_hz.empty() || trim(st.watch_hz.front()).empty()
+                        ? k_default_watch_hz
+                        : parse_number(st.watch_hz.front(), "--watch HZ");
   if (!(hz > 0) || !(hz <= k_max_watch_hz))
     throw CliError::input("--watch " + num(hz) + " Hz: the controller reports at rates in (0, " +
                           num(k_max_watch_hz) + "] Hz");

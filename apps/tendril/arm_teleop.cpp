@@ -100,9 +100,8 @@ TeleopResult run_teleop_loop(ArmContext& ctx, KeySource& keys) {
   const bool terminal = ctx.io.terminal;
   const auto line_text = [&]() {
     return "x y z " + triple(status.p_mm) + " mm  target " + triple(status.target_p_mm) +
-           " mm  step " + num(mapper.step_mm()) + " mm  " + status.state + "  grip " +
-           status.grip + (status.fault != "none" ? "  fault " + status.fault : "") + "  | " +
-           message;
+           " mm  step " + num(mapper.step_mm()) + " mm  " + status.state + "  grip " + status.grip +
+           (status.fault != "none" ? "  fault " + status.fault : "") + "  | " + message;
   };
   std::string last_printed;
   const auto draw = [&]() {

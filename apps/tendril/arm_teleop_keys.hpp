@@ -46,11 +46,11 @@ class KeyDecoder {
 };
 
 enum class TeleopAction {
-  None,          // a key that means nothing
-  Step,          // move the target: axis (0 x, 1 y, 2 z) and sign
-  SetStep,       // step size: step_index
-  LargerStep,    // the next larger step size
-  SmallerStep,   // the next smaller step size
+  None,         // a key that means nothing
+  Step,         // move the target: axis (0 x, 1 y, 2 z) and sign
+  SetStep,      // step size: step_index
+  LargerStep,   // the next larger step size
+  SmallerStep,  // the next smaller step size
   GripperOpen,
   GripperClose,
   Stop,
@@ -60,9 +60,9 @@ enum class TeleopAction {
 
 struct TeleopCommand {
   TeleopAction action = TeleopAction::None;
-  int axis = 0;         // Step: 0 x, 1 y, 2 z
-  int sign = 0;         // Step: +1 or -1
-  int step_index = 0;   // SetStep: index into k_teleop_steps_mm
+  int axis = 0;        // Step: 0 x, 1 y, 2 z
+  int sign = 0;        // Step: +1 or -1
+  int step_index = 0;  // SetStep: index into k_teleop_steps_mm
 };
 
 // The step sizes the keys 1, 2, 3 choose (mm).

@@ -156,8 +156,8 @@ TEST(CliArmMove, JointLimitAndBadValues) {
   expect_arm_error(sim.run({"move", "400", "0"}), 100, "invalid_argument", 1, {"3 values"});
   expect_arm_error(sim.run({"move", "400", "abc", "500"}), 100, "invalid_argument", 1, {"abc"});
   // The controller's own check of the speed.
-  expect_arm_error(sim.run({"move", "400", "0", "500", "--speed", "-5"}), 100,
-                   "invalid_argument", 1, {"-5"});
+  expect_arm_error(sim.run({"move", "400", "0", "500", "--speed", "-5"}), 100, "invalid_argument",
+                   1, {"-5"});
 }
 
 TEST(CliArmJoints, ReachesTheJointTargets) {

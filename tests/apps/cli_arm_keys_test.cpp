@@ -81,7 +81,8 @@ TEST(TeleopKeys, MapsKeysToActions) {
   };
   for (const Case& c : cases) {
     const TeleopCommand t = teleop_command(c.key);
-    EXPECT_EQ(t.action, c.action) << "key '" << c.key.ch << "' kind " << static_cast<int>(c.key.kind);
+    EXPECT_EQ(t.action, c.action) << "key '" << c.key.ch << "' kind "
+                                  << static_cast<int>(c.key.kind);
     if (c.action == TeleopAction::Step) {
       EXPECT_EQ(t.axis, c.axis) << c.key.ch;
       EXPECT_EQ(t.sign, c.sign) << c.key.ch;

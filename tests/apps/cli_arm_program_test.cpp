@@ -38,8 +38,8 @@ TEST(CliArmProgram, MoveThenItsErrorAndExitCode) {
 TEST(CliArmProgram, AMissingPortIsALinkError) {
   const CliRun r = run_tendril({"status", "--port", "/nonexistent/ttyACM9"});
   expect_error(r, 920, "link_error", 6, {"/nonexistent/ttyACM9"});
-  const nlohmann::json e = expect_json_error({"status", "--port", "/nonexistent/ttyACM9"}, 920,
-                                             "link_error", 6);
+  const nlohmann::json e =
+      expect_json_error({"status", "--port", "/nonexistent/ttyACM9"}, 920, "link_error", 6);
   EXPECT_FALSE(e.is_null());
 }
 

@@ -37,7 +37,8 @@ struct ArmRun {
 
 class SimArm {
  public:
-  explicit SimArm(bool calibrated = true) : arm_(options(calibrated)), link_(arm_, cli::PortOptions{}) {}
+  explicit SimArm(bool calibrated = true)
+      : arm_(options(calibrated)), link_(arm_, cli::PortOptions{}) {}
 
   // Runs `tendril ARGS...` on this arm. `interrupted` stands for Ctrl-C; `keys` for teleop.
   ArmRun run(const std::vector<std::string>& args, std::function<bool()> interrupted = nullptr,

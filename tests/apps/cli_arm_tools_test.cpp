@@ -2,10 +2,10 @@
 // send, record (a row per control cycle) and teleop driven by a scripted key stream.
 #include <gtest/gtest.h>
 
+#include <unistd.h>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
-#include <unistd.h>
 
 #include "cli_arm_support.hpp"
 
@@ -73,14 +73,12 @@ TEST(CliArmParams, GetSetAndRefusals) {
 
   expect_arm_error(sim.run({"params", "speed_mm_s", "5000"}), 100, "invalid_argument", 1,
                    {"5000", "1500"});
-  expect_arm_error(sim.run({"params", "speed_mm_s", "fast"}), 100, "invalid_argument", 1,
-                   {"fast"});
+  expect_arm_error(sim.run({"params", "speed_mm_s", "fast"}), 100, "invalid_argument", 1, {"fast"});
   expect_arm_error(sim.run({"params", "no_such_param"}), 406, "unknown_parameter", 1,
                    {"no_such_param"});
   // The refused values changed nothing.
-  EXPECT_DOUBLE_EQ(sim.run({"params", "speed_mm_s", "--json"}).json()["params"][0]["value"]
-                       .get<double>(),
-                   42.5);
+  EXPECT_DOUBLE_EQ(
+      sim.run({"params", "speed_mm_s", "--json"}).json()["params"][0]["value"].get<double>(), 42.5);
 }
 
 TEST(CliArmParams, ListsThemAll) {
@@ -131,9 +129,9 @@ TEST(CliArmRecord, OneRowPerControlCycle) {
   const auto rows = read_csv(csv.path());
   ASSERT_GT(rows.size(), 100u);
   const std::vector<std::string> header = {
-      "t_s",         "state",       "target_q1_deg", "target_q2_deg", "target_q3_deg",
-      "q1_deg",      "q2_deg",      "q3_deg",        "target_x_mm",   "target_y_mm",
-      "target_z_mm", "x_mm",        "y_mm",          "z_mm"};
+      "t_s",         "state",  "target_q1_deg", "target_q2_deg", "target_q3_deg",
+      "q1_deg",      "q2_deg", "q3_deg",        "target_x_mm",   "target_y_mm",
+      "target_z_mm", "x_mm",   "y_mm",          "z_mm"};
   EXPECT_EQ(rows[0], header);
   EXPECT_EQ(static_cast<long>(rows.size() - 1), j["rows"].get<long>());
   // 1 kHz: consecutive rows are one control period apart, none missing.
@@ -165,8 +163,7 @@ TEST(CliArmRecord, ForSecondsWithoutACommand) {
   const auto rows = read_csv(csv.path());
   EXPECT_NEAR(static_cast<double>(rows.size() - 1), 250.0, 1.0);
   EXPECT_NE(r.out.find("every control cycle"), std::string::npos) << r.out;
-  expect_arm_error(sim.run({"record", "--out", csv.path()}), 100, "invalid_argument", 1,
-                   {"--for"});
+  expect_arm_error(sim.run({"record", "--out", csv.path()}), 100, "invalid_argument", 1, {"--for"});
   expect_arm_error(sim.run({"record", "--out", csv.path(), "--", "teleop"}), 100,
                    "invalid_argument", 1, {"teleop"});
 }
@@ -174,8 +171,8 @@ TEST(CliArmRecord, ForSecondsWithoutACommand) {
 TEST(CliArmRecord, TheCommandsErrorEndsTheRecording) {
   SimArm sim;
   TempPath csv(".csv");
-  expect_arm_error(sim.run({"record", "--out", csv.path(), "--", "joints", "0", "90", "-30"}),
-                   201, "joint_limit", 2);
+  expect_arm_error(sim.run({"record", "--out", csv.path(), "--", "joints", "0", "90", "-30"}), 201,
+                   "joint_limit", 2);
   EXPECT_EQ(read_csv(csv.path()).front().front(), "t_s");
   // Recording stopped: cycles run after it leave the file alone.
   const std::size_t rows = read_csv(csv.path()).size();

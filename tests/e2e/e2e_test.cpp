@@ -107,8 +107,8 @@ TEST(EndToEnd, RecordOverThePortAtTheReportRate) {
   SimProcess sim({"--calibrated"});
   ASSERT_FALSE(sim.port().empty());
   cli_test::TempFile csv("", ".csv");
-  const CliRun r = run_tendril({"record", "--port", sim.port(), "--out", csv.path(), "--rate",
-                                "20", "--json", "--", "move", "450", "0", "550"});
+  const CliRun r = run_tendril({"record", "--port", sim.port(), "--out", csv.path(), "--rate", "20",
+                                "--json", "--", "move", "450", "0", "550"});
   ASSERT_EQ(r.exit_code, 0) << r.err << r.out;
   const nlohmann::json j = r.json();
   EXPECT_EQ(j["source"], "status_report");
@@ -121,8 +121,7 @@ TEST(EndToEnd, RecordOverThePortAtTheReportRate) {
 // never a real-time byte, at least one non-blank; now and then longer than the controller's
 // 96 characters.
 std::string garbage_line(std::mt19937& rng) {
-  std::uniform_int_distribution<int> len_short(1, 96), len_long(97, 180), pick(0, 99),
-      byte(0, 255);
+  std::uniform_int_distribution<int> len_short(1, 96), len_long(97, 180), pick(0, 99), byte(0, 255);
   const int n = pick(rng) < 5 ? len_long(rng) : len_short(rng);
   std::string s;
   while (static_cast<int>(s.size()) < n) {
