@@ -23,6 +23,7 @@ target_include_directories(tendril_core INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/co
 add_library(tendril::core ALIAS tendril_core)
 
 add_subdirectory(host)
+add_subdirectory(firmware)
 add_subdirectory(sim)
 add_subdirectory(apps)
 add_subdirectory(examples)

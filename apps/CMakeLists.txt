@@ -1,2 +1,3 @@
 add_subdirectory(tendril)
 add_subdirectory(tendril-sim)
+add_subdirectory(tendril-hil)

@@ -26,3 +26,10 @@ if(TENDRIL_BUILD_TESTS)
                    --benchmark_filter=inverse)
   set_tests_properties(bench_smoke bench_smoke_json PROPERTIES LABELS bench TIMEOUT 60)
 endif()
+
+# tendril_mega_bench: the Mega firmware's cycle budget on the simulated ATmega2560 (sim/hil).
+if(TENDRIL_HIL_AVAILABLE)
+  add_executable(tendril_mega_bench mega_cycle_budget.cpp)
+  target_link_libraries(tendril_mega_bench PRIVATE tendril::hil)
+  set_target_properties(tendril_mega_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
+endif()

@@ -1,3 +1,4 @@
 # Simulation: the drive-train plant, the virtual arm (controller + plant behind a pty).
 add_subdirectory(plant)
 add_subdirectory(virtual_arm)
+add_subdirectory(hil)

@@ -10,6 +10,7 @@
 
 #include "tendril/arms/worm3dof_model.hpp"
 #include "tendril/kin/dh.hpp"
+#include "tendril/math/fast_math.hpp"
 #include "tendril/math/vec.hpp"
 #include "tendril/port/math.hpp"
 #include "tendril/status.hpp"
@@ -69,8 +70,9 @@ struct Trig {
 template <typename T>
 inline Trig<T> trig(const Joints<T>& q) {
   const T t23 = q[1] + q[2], t234 = t23 + q[3];
-  return Trig<T>{math::cos(q[0]), math::sin(q[0]), math::cos(q[1]), math::sin(q[1]),
-                 math::cos(t23),  math::sin(t23),  math::cos(t234), math::sin(t234)};
+  const math::SinCos<T> a = math::fast_sincos(q[0]), b = math::fast_sincos(q[1]);
+  const math::SinCos<T> c = math::fast_sincos(t23), d = math::fast_sincos(t234);
+  return Trig<T>{a.c, a.s, b.c, b.s, c.c, c.s, d.c, d.s};
 }
 
 }  // namespace detail
@@ -103,12 +105,11 @@ inline Mat4<T> pose(const Model<T>& m, const Joints<T>& q) {
 // Endpoint and end-link orientation (eq. 7).
 template <typename T>
 inline Endpoint<T> forward(const Model<T>& m, const Joints<T>& q) {
-  const T c1 = math::cos(q[0]), s1 = math::sin(q[0]);
-  const T t23 = q[1] + q[2], t234 = t23 + q[3];
-  const T r = planar_radius(m, q);
-  const T z = m.l1_m + m.l2_m * math::sin(q[1]) + m.l3_m * math::sin(t23) +
-              m.l4_m * math::sin(t234);
-  return Endpoint<T>{{{c1 * r, s1 * r, z}}, t234};
+  const detail::Trig<T> g = detail::trig(q);  // each angle's sine and cosine at once
+  const T t234 = q[1] + q[2] + q[3];
+  const T r = m.l2_m * g.c2 + m.l3_m * g.c23 + m.l4_m * g.c234;  // planar_radius()
+  const T z = m.l1_m + m.l2_m * g.s2 + m.l3_m * g.s23 + m.l4_m * g.s234;
+  return Endpoint<T>{{{g.c1 * r, g.s1 * r, z}}, t234};
 }
 
 // The first joint outside its range, if any.
@@ -188,7 +189,7 @@ inline void ik_candidate(const Model<T>& m, const Vec3<T>& p, T rho, Reach reach
   const T axis_tol = static_cast<T>(16) * math::epsilon<T>() * (m.l2_m + m.l3_m + m.l4_m);
   T theta1;
   if (rho > axis_tol) {
-    theta1 = math::atan2(sign * p[1], sign * p[0]);
+    theta1 = math::fast_atan2(sign * p[1], sign * p[0]);
   } else {
     theta1 = reach == Reach::Front ? theta1_on_axis : math::wrap_angle(theta1_on_axis + math::pi<T>());
   }
@@ -216,10 +217,10 @@ inline void ik_candidate(const Model<T>& m, const Vec3<T>& p, T rho, Reach reach
   c3 = math::clamp(c3, static_cast<T>(-1), static_cast<T>(1));
   const T s3_abs = math::sqrt(static_cast<T>(1) - c3 * c3);
   const T s3 = elbow == Elbow::Down ? -s3_abs : s3_abs;
-  const T theta3 = math::atan2(s3, c3);
+  const T theta3 = math::fast_atan2(s3, c3);
   // theta2 = atan2(yp2, xp2) - atan2(k2, k1) (eq. 30), as one atan2 of the rotated vector.
   const T k1 = m.l2_m + m.l3_m * c3, k2 = m.l3_m * s3;
-  const T theta2 = math::atan2(yp2 * k1 - xp2 * k2, xp2 * k1 + yp2 * k2);
+  const T theta2 = math::fast_atan2(yp2 * k1 - xp2 * k2, xp2 * k1 + yp2 * k2);
   out.q = complete(m, theta1, theta2, theta3);
   out.limit = enforce_limits(m, out.q);
   out.status = out.limit.violated ? Status::JointLimit : Status::Ok;

@@ -18,6 +18,7 @@
 #include "tendril/arms/worm3dof_model.hpp"
 #include "tendril/port/math.hpp"
 #include "tendril/port/types.hpp"
+#include "tendril/protocol/text.hpp"
 
 namespace tendril {
 namespace controller {
@@ -92,8 +93,14 @@ struct ParamDesc {
 };
 
 // The table. Joint-limit rows carry placeholders: param_bounds() takes them from the model.
-inline const ParamDesc& param_desc(ParamId id) {
-  static const ParamDesc table[k_param_count] = {
+// On the AVR the table is in program memory (833 bytes of RAM otherwise; the strings it
+// points to stay in RAM) and an entry is copied out of it.
+inline ParamDesc param_desc(ParamId id) {
+  static const ParamDesc table[k_param_count]
+#if defined(__AVR__)
+      __attribute__((section(".progmem.data.tendril_params")))
+#endif
+      = {
       {"pid1_kp", "V/deg", 20.0f, 0.0f, 100.0f, k_param_any_state},
       {"pid1_ki", "V/deg/s", 100.0f, 0.0f, 1000.0f, k_param_any_state},
       {"pid1_kd", "V*s/deg", 0.1f, 0.0f, 10.0f, k_param_any_state},
@@ -143,7 +150,15 @@ inline const ParamDesc& param_desc(ParamId id) {
       {"gripper_close_us", "us", 1000.0f, 500.0f, 2500.0f, k_param_integer | k_param_any_state},
       {"jog_duty_pct", "%", 50.0f, 1.0f, 100.0f, k_param_any_state},
   };
+#if defined(__AVR__)
+  ParamDesc d;
+  const char* src = reinterpret_cast<const char*>(&table[static_cast<usize>(id)]);
+  char* dst = reinterpret_cast<char*>(&d);
+  for (usize i = 0; i < sizeof(ParamDesc); ++i) dst[i] = protocol::flash_char(src + i);
+  return d;
+#else
   return table[static_cast<usize>(id)];
+#endif
 }
 
 // Name comparison without the standard library.

@@ -45,6 +45,7 @@ class CartesianTrajectory {
     timing_ = timing;
     limits_ = limits;
     duration_ = 0;
+    cached_segment_ = k_no_segment;
     if (!(math::isfinite(limits.speed) && limits.speed > 0)) return Status::InvalidArgument;
     if (timing == Timing::ConstantSpeed) {
       if (path.kind == PathKind::Polyline) return Status::InvalidArgument;
@@ -81,8 +82,7 @@ class CartesianTrajectory {
     T t0 = 0;
     for (usize k = 0; k < n; ++k) {
       if (t <= segment_end_[k] || k + 1 == n) {
-        AxisProfile<T> p;
-        rest_to_rest(static_cast<T>(0), path_.segment_length(k), axis_limits(), p);
+        const AxisProfile<T>& p = segment_profile(k);
         const T local = math::min(t - t0, p.duration);
         return path_.point_on_segment(k, p.at(local).p);
       }
@@ -94,11 +94,26 @@ class CartesianTrajectory {
  private:
   AxisLimits<T> axis_limits() const { return AxisLimits<T>{limits_.speed, limits_.accel, limits_.jerk}; }
 
+  // The speed profile of segment k, planned once while the trajectory stays on that segment:
+  // planning it is most of the cost of a sample (on the Mega some 25 000 cycles of the
+  // controller's 1 ms), and a trajectory is sampled segment after segment.
+  const AxisProfile<T>& segment_profile(usize k) const {
+    if (cached_segment_ != k) {
+      rest_to_rest(static_cast<T>(0), path_.segment_length(k), axis_limits(), cached_profile_);
+      cached_segment_ = k;
+    }
+    return cached_profile_;
+  }
+
+  static constexpr usize k_no_segment = Cap + 1;
+
   Path<T, Cap> path_{};
   Timing timing_ = Timing::SCurve;
   PathLimits<T> limits_{};
   T duration_ = 0;
   T segment_end_[Cap > 1 ? Cap : 1] = {};  // s, cumulative end time of each segment
+  mutable AxisProfile<T> cached_profile_{};
+  mutable usize cached_segment_ = k_no_segment;
 };
 
 }  // namespace motion

@@ -1,0 +1,280 @@
+// Cycle measurements and the per-stage profile of the simulated Mega (cycle_monitor.hpp).
+#include "tendril/hil/cycle_monitor.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+namespace tendril::hil {
+
+namespace {
+
+void keep(std::vector<u64>& v, u64 x) {
+  if (v.size() < CycleMonitor::k_max_samples) v.push_back(x);
+}
+
+// ATmega2560 vector numbers (datasheet table 14-1).
+constexpr u8 k_vector_int0 = 1;
+constexpr u8 k_vector_int7 = 8;
+constexpr u8 k_vector_usart0_rx = 25;
+constexpr u8 k_vector_usart0_udre = 26;
+constexpr u8 k_vector_timer5_compa = 47;
+
+constexpr u16 k_op_ret = 0x9508;
+constexpr u16 k_op_reti = 0x9518;
+constexpr u16 k_op_icall = 0x9509;
+constexpr u16 k_op_eicall = 0x9519;
+
+bool is_call(u16 op) {
+  return (op & 0xFE0E) == 0x940E;
+}  // 32-bit CALL
+bool is_rcall(u16 op) {
+  return (op & 0xF000) == 0xD000;
+}
+
+struct Rule {
+  Stage stage;
+  const char* text;
+};
+
+// First match wins; a function without a match runs in its caller's stage.
+constexpr Rule k_rules[] = {
+    {Stage::Pid, "control::Pid<"},
+    {Stage::Pid, "control::PaperPid<"},
+    {Stage::Ik, "worm3dof::inverse<"},
+    {Stage::Ik, "worm3dof::detail::ik_"},
+    {Stage::Fk, "worm3dof::forward<"},
+    {Stage::Encoders, "firmware::encoders::"},
+    {Stage::Encoders, "::measure()"},
+    {Stage::Encoders, "check_encoder_jumps"},
+    {Stage::Encoders, "max_plausible_counts"},
+    {Stage::Encoders, "joints_from_control"},
+    {Stage::Pwm, "firmware::bridges::"},
+    {Stage::Pwm, "::output_stage("},
+    {Stage::Pwm, "hbridge_command"},
+    {Stage::Pwm, "worm_bridge_commands"},
+    {Stage::Monitors, "check_following_error"},
+    {Stage::Monitors, "check_soft_limits"},
+    {Stage::Monitors, "StallMonitor"},
+    {Stage::Monitors, "CollisionMonitor"},
+    {Stage::Monitors, "SpeedMonitor"},
+    {Stage::Monitors, "LinkWatchdog"},
+    {Stage::Target, "ActiveMotion"},
+    {Stage::Target, "CartesianTrajectory"},
+    {Stage::Target, "evaluate_target"},
+    {Stage::Target, "PointMode"},
+    {Stage::Target, "FeedScale"},
+    {Stage::Target, "tendril::motion::"},
+    {Stage::Protocol, "tendril::protocol::"},
+    {Stage::Protocol, "firmware::uart::"},
+    {Stage::Protocol, "UartSink"},
+    {Stage::Protocol, "MainLoop::receive"},
+    {Stage::Protocol, "send_status_requests"},
+    {Stage::ControlLaw, "::position_cycle("},
+    {Stage::ControlLaw, "::jog_cycle("},
+    {Stage::StepOther, "::step(unsigned long)"},
+};
+
+Stage isr_stage(u8 vector) {
+  if (vector >= k_vector_int0 && vector <= k_vector_int7) return Stage::Encoders;
+  if (vector == k_vector_usart0_rx || vector == k_vector_usart0_udre) return Stage::Protocol;
+  if (vector == k_vector_timer5_compa) return Stage::Tick;
+  return Stage::OtherIsr;
+}
+
+}  // namespace
+
+const char* stage_name(Stage s) {
+  switch (s) {
+    case Stage::Encoders:
+      return "encoders";
+    case Stage::Target:
+      return "target";
+    case Stage::Ik:
+      return "IK";
+    case Stage::Pid:
+      return "PID";
+    case Stage::Pwm:
+      return "PWM";
+    case Stage::Monitors:
+      return "monitors";
+    case Stage::Fk:
+      return "FK";
+    case Stage::ControlLaw:
+      return "PID+FF+monitors";
+    case Stage::StepOther:
+      return "step (rest)";
+    case Stage::Protocol:
+      return "protocol";
+    case Stage::Tick:
+      return "tick ISR";
+    case Stage::OtherIsr:
+      return "ADC/EEPROM ISRs";
+    case Stage::MainLoop:
+      return "main loop";
+    case Stage::Idle:
+      return "idle (sleep)";
+    case Stage::Count:
+      break;
+  }
+  return "?";
+}
+
+Summary summarize(std::vector<u64> v) {
+  Summary s;
+  s.count = v.size();
+  if (v.empty()) return s;
+  std::sort(v.begin(), v.end());
+  s.mean = static_cast<double>(std::accumulate(v.begin(), v.end(), u64{0})) /
+           static_cast<double>(v.size());
+  s.median = v[v.size() / 2];
+  s.p99 = v[std::min(v.size() - 1, static_cast<std::size_t>(std::ceil(0.99 * v.size())) - 1)];
+  s.worst = v.back();
+  return s;
+}
+
+CycleMonitor::CycleMonitor(MegaBoard& board, bool profile)
+    : board_(board),
+      profile_(profile),
+      busy_port_(firmware::pins::port_address(firmware::pins::loop_busy().port)),
+      busy_mask_(firmware::pins::mask(firmware::pins::loop_busy())) {
+  board_.set_observer(this);
+}
+
+CycleMonitor::~CycleMonitor() {
+  board_.set_observer(nullptr);
+}
+
+void CycleMonitor::clear() {
+  cycle_times_.clear();
+  start_latency_.clear();
+  free_.clear();
+  periods_.clear();
+  enc_latency_.clear();
+  for (auto& s : stages_) s.clear();
+  isr_ = {};
+  longest_gap_ = 0;
+  worst_cycle_ = 0;
+  worst_enc_latency_ = 0;
+  lowest_sp_ = k_ramend;
+  period_start_ = 0;
+  period_free_ = 0;
+  period_stage_ = {};
+}
+
+void CycleMonitor::edge_raised(u8 int_number, u64 cycle) {
+  if (int_number < edge_at_.size() && edge_at_[int_number] == 0) edge_at_[int_number] = cycle;
+}
+
+void CycleMonitor::busy_edge(bool high, u64 cycle) {
+  if (high) {
+    if (busy_) return;
+    busy_ = true;
+    busy_since_ = cycle;
+    if (last_tick_entry_ != 0 && cycle >= last_tick_entry_) {
+      keep(start_latency_, cycle - last_tick_entry_);
+    }
+    if (last_start_ != 0) longest_gap_ = std::max(longest_gap_, cycle - last_start_);
+    last_start_ = cycle;
+    end_period(cycle);
+  } else if (busy_) {
+    busy_ = false;
+    keep(cycle_times_, cycle - busy_since_);
+    worst_cycle_ = std::max(worst_cycle_, cycle - busy_since_);
+  }
+}
+
+void CycleMonitor::end_period(u64 cycle) {
+  if (period_start_ != 0) {
+    keep(periods_, cycle - period_start_);
+    keep(free_, period_free_);
+    if (profile_) {
+      for (std::size_t i = 0; i < k_stage_count; ++i) keep(stages_[i], period_stage_[i]);
+    }
+  }
+  period_start_ = cycle;
+  period_free_ = 0;
+  period_stage_ = {};
+}
+
+Stage CycleMonitor::stage_of(u32 address, Stage inherited) {
+  // Commands run from the protocol count as protocol, whatever they call.
+  if (inherited == Stage::Protocol) return inherited;
+  auto it = std::lower_bound(stage_cache_.begin(), stage_cache_.end(), address,
+                             [](const auto& e, u32 a) { return e.first < a; });
+  if (it != stage_cache_.end() && it->first == address) {
+    return it->second == Stage::Count ? inherited : it->second;
+  }
+  Stage found = Stage::Count;
+  if (const ElfSymbol* f = board_.image().function_at(address)) {
+    for (const Rule& r : k_rules) {
+      if (f->name.find(r.text) != std::string::npos) {
+        found = r.stage;
+        break;
+      }
+    }
+  }
+  stage_cache_.insert(it, {address, found});
+  return found == Stage::Count ? inherited : found;
+}
+
+void CycleMonitor::on_step(const Step& s) {
+  // The loop-busy pin, watched in its PORT register after every instruction (exact to the
+  // instruction that writes it).
+  const bool busy_pin = (board_.reg8(busy_port_) & busy_mask_) != 0;
+  const u16 sp = board_.stack_pointer();
+  if (sp < lowest_sp_ && sp > 0x200) lowest_sp_ = sp;
+  if (busy_pin != busy_) busy_edge(busy_pin, s.cycle + s.cycles);
+  const Stage here = stack_.empty() ? Stage::MainLoop : stack_.back().stage;
+  if (s.slept) {
+    period_free_ += s.cycles;
+    period_stage_[static_cast<std::size_t>(Stage::Idle)] += s.cycles;
+  } else {
+    if (profile_) period_stage_[static_cast<std::size_t>(here)] += s.cycles;
+    const u16 op = s.opcode;
+    if (op == k_op_reti || (profile_ && op == k_op_ret)) {
+      // Back to s.pc_next: drop frames down to the one that returns there.
+      while (!stack_.empty()) {
+        const Frame f = stack_.back();
+        stack_.pop_back();
+        if (f.isr) {
+          IsrStats& st = isr_[f.vector];
+          const u64 d = s.cycle + s.cycles - f.entry;
+          ++st.count;
+          st.cycles += d;
+          st.worst = std::max(st.worst, d);
+        }
+        if (f.ret == s.pc_next) break;
+      }
+    } else if (profile_ && (is_call(op) || is_rcall(op) || op == k_op_icall || op == k_op_eicall)) {
+      const u32 ret = s.pc + (is_call(op) ? 4u : 2u);
+      stack_.push_back(Frame{ret, stage_of(s.pc_next, here), false, 0, 0});
+    }
+  }
+  if (s.interrupt) {
+    const u64 entry = s.cycle + s.cycles;
+    stack_.push_back(Frame{s.pc_next, isr_stage(s.vector), true, s.vector, entry});
+    if (s.vector >= k_vector_int0 && s.vector <= k_vector_int7) {
+      u64& at = edge_at_[s.vector - k_vector_int0];
+      if (at != 0) {
+        keep(enc_latency_, entry - at);
+        worst_enc_latency_ = std::max(worst_enc_latency_, entry - at);
+        at = 0;
+      }
+    } else if (s.vector == k_vector_timer5_compa) {
+      last_tick_entry_ = entry;
+    }
+  }
+}
+
+void CycleMonitor::on_reset(u64) {
+  stack_.clear();
+  lowest_sp_ = k_ramend;
+  busy_ = false;
+  edge_at_ = {};
+  last_tick_entry_ = 0;
+  last_start_ = 0;
+  period_start_ = 0;
+}
+
+}  // namespace tendril::hil

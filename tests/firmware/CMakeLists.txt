@@ -1,0 +1,10 @@
+# The Mega firmware on the simulated ATmega2560 (sim/hil): image size, power-up, the protocol
+# scenario, watchdog, EEPROM and the measured cycle budget. Needs libsimavr and gcc-avr.
+if(NOT TENDRIL_HIL_AVAILABLE)
+  return()
+endif()
+tendril_add_test(firmware_hil_test
+                 SOURCES firmware_image_test.cpp firmware_scenario_test.cpp
+                         firmware_watchdog_test.cpp firmware_eeprom_test.cpp
+                         firmware_timing_test.cpp
+                 LIBS tendril::hil)
