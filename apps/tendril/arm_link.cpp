@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <thread>
 
+#include "output.hpp"
 #include "tendril/link/line_format.hpp"
 #include "tendril/sim/in_process_stream.hpp"
 #include "tendril/sim/virtual_arm.hpp"
@@ -127,7 +128,7 @@ ArmStatus ArmStatus::from(const link::StatusFields& f) {
 
 std::unique_ptr<ArmLink> ArmLink::open(const PortOptions& opt) {
   if (!(opt.timeout_s > 0))
-    throw CliError::input("--timeout " + std::to_string(opt.timeout_s) + " s: must be > 0");
+    throw CliError::input("--timeout " + num(opt.timeout_s) + " s: must be > 0");
   if (opt.port.empty()) {
     sim::VirtualArmOptions vo;
     vo.calibrated = true;

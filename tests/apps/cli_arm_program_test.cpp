@@ -43,6 +43,14 @@ TEST(CliArmProgram, AMissingPortIsALinkError) {
   EXPECT_FALSE(e.is_null());
 }
 
+TEST(CliArmProgram, ATimeoutMustBePositive) {
+  const CliRun r = run_tendril({"status", "--timeout", "0"});
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("tendril: error 100 invalid_argument: --timeout 0 s: must be > 0"),
+            std::string::npos)
+      << r.err;
+}
+
 TEST(CliArmProgram, HelpListsTheArmCommands) {
   const CliRun r = run_tendril({"--help"});
   ASSERT_EQ(r.exit_code, 0);
