@@ -25,8 +25,9 @@ namespace tendril {
 namespace firmware {
 namespace clock {
 
-// No cycle started for this long: the tick interrupt turns the outputs off (us).
-constexpr u32 k_deadman_us = 20000;
+// No cycle started for this long: the tick interrupt turns the outputs off (us). Twice the
+// longest cycle measured on the simulated board (17.6 ms, a corner of `run square` at 100 Hz).
+constexpr u32 k_deadman_us = 40000;
 // No cycle started for this long: the tick stops feeding the watchdog (us). Longer than the
 // longest command the loop may legitimately be busy with (docs/firmware.md).
 constexpr u32 k_stall_us = 4000000;

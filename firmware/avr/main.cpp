@@ -2,21 +2,23 @@
 // board's peripherals. This file is the main loop; the controller is the portable core's
 // WormController<float, FirmwareHal> and the protocol its Session, both unchanged.
 //
-//   Timer5 tick (1 kHz) --> cycle: real-time bytes, controller step (encoders, target, IK,
-//                           PIDs, monitors, bridges), watchdog, then the session's tick
-//                           (events, pushed status reports)
-//   remaining time      --> received bytes to the session: lines parsed and executed,
-//                           replies queued for the UART; nothing to do: the CPU sleeps
+//   Timer5 tick (loop_hz) --> cycle: real-time bytes, controller step (encoders, target, IK,
+//                             PIDs, monitors, bridges), then the session's tick (events,
+//                             pushed status reports)
+//   remaining time        --> received bytes to the session: lines parsed and executed,
+//                             replies queued for the UART; then the next byte of a pending
+//                             parameter write; nothing to do: the CPU sleeps
 //
 // Everything that touches the controller runs here, in the main context, one thing at a
 // time, so the controller needs no locks. A cycle starts as soon as the loop sees the tick:
 // between two cycles the loop handles one received byte at a time, so a cycle waits for the
 // byte in hand (a complete line's command included) and no longer. When cycles overrun their
-// period the loop still takes up to a line of input after each one, so the host is heard. Sending
-// never stalls the control loop: a reply that finds the transmit ring full waits for room while
-// running every control cycle that falls due (the controller is between calls whenever the
-// session writes). The interrupts around this loop are the encoders, the UART, the ADC, the
-// EEPROM writer and the tick, whose deadman turns the bridges off when the loop stops cycling.
+// period the loop still takes up to a line of input after each one, so the host is heard.
+// Sending never stalls the control loop: a reply that finds the transmit ring full waits for
+// room while running every control cycle that falls due (the controller is between calls
+// whenever the session writes). Around this loop run the interrupts: the encoders, the UART,
+// the ADC scan and the tick, whose deadman turns the bridges off when the loop stops cycling
+// and which feeds the watchdog while it does not (clock.hpp, watchdog.hpp).
 #include <avr/interrupt.h>
 #include <avr/io.h>
 #include <avr/sleep.h>
@@ -93,7 +95,6 @@ class MainLoop {
   __attribute__((noinline)) void cycle(bool outer) {
     u8 missed = 0;
     clock::take_tick(missed);
-    if (missed != 0) overruns_ = static_cast<u16>(overruns_ + missed);
     set_high(pins::loop_busy());
     // The cycle's time is when it starts, not when its tick came: a command handled between
     // the two has already given the controller a later time, and time must not go back.
@@ -188,7 +189,6 @@ class MainLoop {
   UartSink sink_;
   protocol::Session<float, Controller, UartSink> session_;
   u8 status_requests_ = 0;
-  u16 overruns_ = 0;  // ticks that came while a cycle or a command was still running
 };
 
 void UartSink::write(const char* s, usize n) {

@@ -1,6 +1,7 @@
 // EEPROM access for the parameter image, written a byte at a time (param_eeprom.hpp).
 #include "param_eeprom.hpp"
 
+#include <avr/interrupt.h>
 #include <avr/io.h>
 
 #include "io.hpp"
@@ -39,6 +40,7 @@ bool store(usize n) {
   if (n > k_eeprom_bytes) return false;
   g_size = static_cast<u16>(n);
   g_pending = true;
+  EECR |= _BV(EERIE);  // wakes the main loop as soon as the EEPROM can take a byte
   return true;
 }
 
@@ -59,6 +61,7 @@ void write_next(const u8* image, usize n) {
     EEDR = image[i];
     EECR |= _BV(EEMPE);
     EECR |= _BV(EEPE);
+    EECR |= _BV(EERIE);  // the ready interrupt wakes the loop for the next byte
     return;
   }
   g_pending = false;
@@ -67,3 +70,8 @@ void write_next(const u8* image, usize n) {
 }  // namespace param_eeprom
 }  // namespace firmware
 }  // namespace tendril
+
+// EEPROM ready: only wakes the main loop (the ready interrupt would repeat while it is idle).
+ISR(EE_READY_vect) {
+  EECR &= static_cast<tendril::u8>(~_BV(EERIE));
+}

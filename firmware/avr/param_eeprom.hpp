@@ -6,9 +6,10 @@
 // in place. Instead store() only notes that the stored image is out of date, and the main loop,
 // whenever the EEPROM is idle, starts writing the next byte that differs from the image it
 // passes in: the controller's present parameters, serialized again (a RAM copy of the image
-// would cost 202 bytes of the 8 KiB for the few seconds a write takes). A reset or a power cut
-// in the middle leaves an image whose CRC fails: the next power-up reports ParamsCorrupt (516)
-// and runs on the defaults, which is what the CRC is for.
+// would cost 202 bytes of the 8 KiB for the second a write takes); the EEPROM-ready interrupt
+// wakes the sleeping loop for each byte. A reset or a power cut in the middle leaves an image
+// whose CRC fails: the next power-up reports ParamsCorrupt (516) and runs on the defaults,
+// which is what the CRC is for.
 #pragma once
 
 #include "tendril/port/types.hpp"

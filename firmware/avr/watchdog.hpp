@@ -1,9 +1,9 @@
-// The hardware watchdog: resets the board when the main loop stops completing control cycles.
+// The hardware watchdog: resets the board when the main loop stops cycling.
 //
 // The control tick feeds it while the main loop keeps starting cycles (clock.hpp). A hang
 // with interrupts off or in an interrupt routine stops the tick, and the watchdog resets the
 // MCU k_timeout_ms later; a main loop stuck with interrupts on has its outputs turned off by
-// the tick's deadman within 20 ms, and is reset once it has been stuck longer than any
+// the tick's deadman within 40 ms, and is reset once it has been stuck longer than any
 // command may take. At the reset every pin becomes an input (the ENABLE pull-downs of the
 // wiring hold the bridges off), the reset code turns the outputs off explicitly
 // (early_init.cpp) and the firmware starts again from power-up.

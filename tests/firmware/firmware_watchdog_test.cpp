@@ -4,7 +4,7 @@
 // cycle becomes a jump to itself (optionally preceded by `cli`), patched into the simulated
 // flash while the arm jogs with a motor driven. The bounds (clock.hpp, watchdog.hpp):
 //   interrupts on:  the tick's deadman turns the bridges off when no cycle has started for
-//                   20 ms; the watchdog resets the board once the loop has been stuck 4 s;
+//                   40 ms; the watchdog resets the board once the loop has been stuck 4 s;
 //   interrupts off: nothing runs; the watchdog resets the board after its 120 ms timeout, and
 //                   the reset leaves every pin an input (the ENABLE pull-downs stop the motor).
 // After the reset the firmware starts again from power-up (the hang is removed at the reset).
@@ -31,7 +31,7 @@ TEST(FirmwareWatchdog, HangWithInterruptsOnStopsTheMotorsThenResets) {
   b.arm.inject_hang(hil::Hang::InterruptsOn);
   const double off = b.time_until([&] { return b.arm.outputs_off(); }, 0.1, 100e-6);
   ASSERT_GE(off, 0) << "the bridges were still driven 100 ms into the hang";
-  EXPECT_LE(off, 0.022) << "deadman: 20 ms without a cycle, plus the cycle that was running";
+  EXPECT_LE(off, 0.042) << "deadman: 40 ms without a cycle start, plus a tick";
   EXPECT_EQ(b.arm.board().resets(), 0u) << "the deadman acts first; the watchdog waits";
   // Still hung: the outputs stay off, and the watchdog resets the board after 4 s.
   b.arm.run_for(3.5);

@@ -99,6 +99,7 @@ CycleBudget measure_cycle_budget(const BudgetOptions& options) {
   b.tick_isr = merged(m, {47});
   b.uart_isr = merged(m, {25, 26});
   b.periods = m.period_lengths().size();
+  b.peak_stack = m.peak_stack();
   const u64 period_cycles = MegaBoard::k_frequency_hz / std::max<u32>(options.loop_hz, 1);
   b.overruns = static_cast<u64>(std::count_if(m.cycle_times().begin(), m.cycle_times().end(),
                                               [&](u64 c) { return c > period_cycles; }));
@@ -162,6 +163,9 @@ std::string format_budget(const CycleBudget& b) {
                 ".bss %u + .noinit %u) of 8192\n",
                 b.size.flash(), b.size.text, b.size.data, b.size.static_ram(), b.size.data,
                 b.size.bss, b.size.noinit);
+  o << line;
+  std::snprintf(line, sizeof line, "stack: %u bytes at its deepest, %d bytes of SRAM never used\n",
+                b.peak_stack, 8192 - static_cast<int>(b.size.static_ram()) - b.peak_stack);
   o << line;
   return o.str();
 }

@@ -156,7 +156,6 @@ void CycleMonitor::clear() {
   longest_gap_ = 0;
   worst_cycle_ = 0;
   worst_enc_latency_ = 0;
-  lowest_sp_ = k_ramend;
   period_start_ = 0;
   period_free_ = 0;
   period_stage_ = {};

@@ -50,6 +50,7 @@ struct CycleBudget {
   u64 periods = 0;
   u64 overruns = 0;  // periods whose cycle took longer than the period
   ImageSize size{};
+  u16 peak_stack = 0;         // deepest stack seen (bytes below the top of SRAM)
 };
 
 // Runs the scenario; std::runtime_error if the firmware does not answer.

@@ -77,7 +77,7 @@ class CycleMonitor : public StepObserver {
   CycleMonitor(const CycleMonitor&) = delete;
   CycleMonitor& operator=(const CycleMonitor&) = delete;
 
-  // Forgets everything measured so far (e.g. after start-up).
+  // Forgets everything measured so far (e.g. after start-up), but the deepest stack.
   void clear();
   // An edge was put on external interrupt INTn's pin at `cycle` (for the latency).
   void edge_raised(u8 int_number, u64 cycle);
@@ -87,7 +87,7 @@ class CycleMonitor : public StepObserver {
 
   const std::vector<u64>& cycle_times() const { return cycle_times_; }
   u64 worst_cycle() const { return worst_cycle_; }
-  // Deepest stack seen since the last reset or clear(): bytes below the top of SRAM (0x21FF).
+  // Deepest stack seen since the last reset (clear() keeps it): bytes below the top of SRAM.
   u16 peak_stack() const { return static_cast<u16>(k_ramend - lowest_sp_); }
   static constexpr u16 k_ramend = 0x21FF;
   u64 worst_encoder_latency() const { return worst_enc_latency_; }
