@@ -8,3 +8,9 @@ tendril_add_test(firmware_hil_test
                          firmware_watchdog_test.cpp firmware_eeprom_test.cpp
                          firmware_timing_test.cpp
                  LIBS tendril::hil)
+
+# tendril-hil on a pty with the tendril CLI as the host (real time, a few seconds).
+add_test(NAME firmware.tendril_hil_pty
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tendril_hil_pty_test.sh $<TARGET_FILE:tendril-hil>
+                 $<TARGET_FILE:tendril>)
+set_tests_properties(firmware.tendril_hil_pty PROPERTIES TIMEOUT 60)
