@@ -26,10 +26,11 @@ add_executable(tendril-mega
 set_target_properties(tendril-mega PROPERTIES SUFFIX ".elf")
 target_include_directories(tendril-mega PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${TENDRIL_CORE_INCLUDE})
 target_compile_definitions(tendril-mega PRIVATE F_CPU=${f_cpu})
-# -Os: the controller alone is ~80 kB; the loop's speed comes from the math, not from -O2.
+# -Os: the controller alone is ~80 kB. Warnings are not errors here (the core's own AVR check,
+# tests/avr, is): a warning in a core header must not stop everyone's build.
 target_compile_options(tendril-mega PRIVATE
   -mmcu=${mcu} -std=gnu++14 -Os -g -fno-exceptions -fno-rtti -fno-threadsafe-statics
-  -ffunction-sections -fdata-sections -Wall -Wextra -Werror)
+  -ffunction-sections -fdata-sections -Wall -Wextra)
 target_link_options(tendril-mega PRIVATE -mmcu=${mcu} -Wl,--gc-sections
                     -Wl,-Map=${CMAKE_CURRENT_BINARY_DIR}/tendril-mega.map)
 target_link_libraries(tendril-mega PRIVATE m)
