@@ -16,6 +16,23 @@ function(tendril_add_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endfunction()
 
+# tendril_add_avr_link_test(<name> <source>): the source, float instantiations of core
+# templates, compiled and linked for the ATmega2560 as the test avr.<name>_instantiates_and_links
+# (its flash and RAM printed). Only with TENDRIL_AVR_CHECK.
+function(tendril_add_avr_link_test name source)
+  if(NOT TENDRIL_AVR_CHECK)
+    return()
+  endif()
+  find_program(AVR_GXX avr-g++ REQUIRED)
+  find_program(AVR_SIZE avr-size REQUIRED)
+  add_test(NAME avr.${name}_instantiates_and_links
+           COMMAND ${CMAKE_COMMAND} -DAVR_GXX=${AVR_GXX} -DAVR_SIZE=${AVR_SIZE}
+                   -DSRC=${CMAKE_CURRENT_SOURCE_DIR}/${source}
+                   -DINCLUDE=${PROJECT_SOURCE_DIR}/core/include
+                   -DOUT=${CMAKE_CURRENT_BINARY_DIR}/${name}_on_avr.elf
+                   -P ${PROJECT_SOURCE_DIR}/tests/avr/build_core_on_avr.cmake)
+endfunction()
+
 add_subdirectory(core)
 add_subdirectory(motion)
 add_subdirectory(control)

@@ -15,7 +15,6 @@ add_library(tendril_hil STATIC
   src/mega_board.cpp
   src/cycle_monitor.cpp
   src/mega_arm.cpp
-  src/mega_arm_stream.cpp
   src/cycle_budget.cpp)
 target_include_directories(tendril_hil PUBLIC include ${PROJECT_SOURCE_DIR}/firmware/avr)
 target_include_directories(tendril_hil PRIVATE ${SIMAVR_INCLUDE_DIR})

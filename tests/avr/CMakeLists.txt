@@ -7,8 +7,4 @@ set(core_include ${PROJECT_SOURCE_DIR}/core/include)
 add_test(NAME avr.core_headers_compile
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_core_headers.sh ${AVR_GXX} ${core_include})
 
-set(avr_elf ${CMAKE_CURRENT_BINARY_DIR}/core_on_avr.elf)
-add_test(NAME avr.core_instantiates_and_links
-         COMMAND ${CMAKE_COMMAND} -DAVR_GXX=${AVR_GXX} -DAVR_SIZE=${AVR_SIZE}
-                 -DSRC=${CMAKE_CURRENT_SOURCE_DIR}/core_on_avr.cpp -DINCLUDE=${core_include}
-                 -DOUT=${avr_elf} -P ${CMAKE_CURRENT_SOURCE_DIR}/build_core_on_avr.cmake)
+tendril_add_avr_link_test(core core_on_avr.cpp)

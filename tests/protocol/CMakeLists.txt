@@ -5,16 +5,7 @@ tendril_add_test(protocol_test
 
 # The session instantiated in float with a trivial device and linked for the ATmega2560 (every
 # protocol header is also compiled alone by tests/avr/check_core_headers.sh).
-if(TENDRIL_AVR_CHECK)
-  find_program(AVR_GXX avr-g++ REQUIRED)
-  find_program(AVR_SIZE avr-size REQUIRED)
-  add_test(NAME avr.protocol_instantiates_and_links
-           COMMAND ${CMAKE_COMMAND} -DAVR_GXX=${AVR_GXX} -DAVR_SIZE=${AVR_SIZE}
-                   -DSRC=${CMAKE_CURRENT_SOURCE_DIR}/protocol_on_avr.cpp
-                   -DINCLUDE=${PROJECT_SOURCE_DIR}/core/include
-                   -DOUT=${CMAKE_CURRENT_BINARY_DIR}/protocol_on_avr.elf
-                   -P ${PROJECT_SOURCE_DIR}/tests/avr/build_core_on_avr.cmake)
-endif()
+tendril_add_avr_link_test(protocol protocol_on_avr.cpp)
 
 # The libFuzzer target (fuzz/) built with clang and run briefly with a fixed seed; `./run fuzz
 # SECONDS` runs it longer.
