@@ -2,3 +2,4 @@
 add_subdirectory(plant)
 add_subdirectory(virtual_arm)
 add_subdirectory(hil)
+add_subdirectory(lingxtend)

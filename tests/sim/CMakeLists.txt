@@ -4,3 +4,6 @@ tendril_add_test(plant_test
           drive_train_test.cpp loads_test.cpp gripper_test.cpp determinism_test.cpp
           plant_hal_test.cpp
   LIBS tendril::plant)
+
+# The virtual LingXtend drives (sim/lingxtend).
+add_subdirectory(lingxtend)
