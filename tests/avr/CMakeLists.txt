@@ -8,3 +8,4 @@ add_test(NAME avr.core_headers_compile
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_core_headers.sh ${AVR_GXX} ${core_include})
 
 tendril_add_avr_link_test(core core_on_avr.cpp)
+tendril_add_avr_link_test(canopen canopen_on_avr.cpp)

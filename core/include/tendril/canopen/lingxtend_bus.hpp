@@ -5,9 +5,13 @@
 // to this layout over SDO at bring-up (the master writes the PDO mapping objects); the simulated
 // drives start with it. docs/servo_bus.md is the user's reference.
 //
-// Cycle (one per control period, 60 Hz in the paper, up to 1 kHz here):
+// Cycle (one per sync period; the paper's arm control loop ran at 60 Hz):
 //   master:  RPDO1 + RPDO2 to each drive, then SYNC (COB-ID 0x080)
 //   drives:  apply the received targets on SYNC, answer with TPDO1 + TPDO2 (transmission type 1)
+// These 25 frames take 2.47 ms of a 1 Mbit/s bus, 3.00 ms at worst with stuff bits
+// (bit_time.hpp), so the bus cannot exchange them at 1 kHz: it runs at a sync period that keeps
+// it under 70 % load, 5 ms (200 Hz). The controller loop may run faster (1 kHz) and send the
+// latest setpoints at each sync; the drives interpolate between syncs.
 // Heartbeat 0x700+node every k_heartbeat_ms; EMCY 0x080+node on a fault.
 //
 // Process data, little-endian (CiA 301):
@@ -46,7 +50,7 @@ constexpr bool is_slider(u8 axis) { return axis < 2; }
 // Drive position units. Every drive has a 17-bit absolute encoder on its motor (131072
 // counts per motor turn). Sliders: belt pulley of 40 mm per turn, no gearbox, so 1 count is
 // 40 mm / 131072 = 0.305 um. Revolute joints: 50:1 harmonic gear, so one joint turn is
-// 6 553 600 counts (1 count = 0.055 arc-seconds).
+// 6 553 600 counts (1 count = 0.198 arc-seconds, 0.96 urad).
 constexpr i32 k_encoder_counts_per_turn = 131072;
 constexpr double k_slider_m_per_turn = 0.040;
 constexpr double k_joint_gear_ratio = 50.0;
