@@ -40,6 +40,31 @@ TEST(VirtualArmState, JogTurnsForwardAndThePlantReportsPwmMeans) {
   EXPECT_TRUE(s.bridges_off());
 }
 
+// Ending a jog brakes the motors to rest, as a fault does: a coasting rotor (the motor's
+// own inertia behind a 280:1 worm) carries the joint on by 22.8 deg after a full-speed jog and
+// is still turning 0.5 s later; braked, it stops within 1.1 deg (jog 1 0 and stop alike).
+TEST(VirtualArmState, EndingAJogBrakesTheMotorToRest) {
+  for (const char* end : {"jog 1 0", "stop"}) {
+    ArmSession s;
+    EXPECT_EQ(s.reply("jog 1 + 100"), "ok");
+    s.run(0.3);
+    const double at_stop = s.state().axis[0].axis_rad;
+    EXPECT_GT(s.state().axis[0].axis_rad_s, 1.0) << end;  // near the unloaded 1.76 rad/s
+    EXPECT_EQ(s.reply(end), "ok");
+    s.run(0.5);
+    const double run_on_deg = (s.state().axis[0].axis_rad - at_stop) * 180.0 / 3.14159265358979;
+    EXPECT_GT(run_on_deg, 0.0) << end;
+    EXPECT_LT(run_on_deg, 4.0) << end;
+    EXPECT_TRUE(s.motors_still()) << end;
+    s.run(0.5);
+    EXPECT_TRUE(s.bridges_off()) << end;  // the brake released once the motor stood still
+    EXPECT_EQ(s.controller().state(), protocol::State::Idle) << end;
+    EXPECT_EQ(s.last_alarm(), "") << end;
+    EXPECT_EQ(s.reply("move 450 0 500 100"), "ok") << end;  // a motion starts from there
+    EXPECT_TRUE(s.run_until("event motion_complete", 5)) << end;
+  }
+}
+
 TEST(VirtualArmState, FeedHoldAndResumeStayOnThePath) {
   ArmSession s;
   EXPECT_EQ(s.reply("move 475 0 450 100"), "ok");  // 1.5 s straight down

@@ -65,9 +65,10 @@ constexpr u32 k_fk_period_us = 10000;
 constexpr float k_speed_filter_s = 0.003f;
 // A drive request within this current of zero coasts (A): the worm gears hold the arm.
 constexpr float k_zero_current_a = 0.002f;
-// After a fault the motors are braked (shorted through the bridge) until every encoder has
-// been still this long, at most k_fault_brake_max_us, then the bridges are disabled: a coasting
-// rotor carries its joint on by up to 23 deg (docs/simulation.md, "Brake against coast").
+// After a fault, and when a jog ends, the motors are braked (shorted through the bridge) until
+// every encoder has been still this long, at most k_fault_brake_max_us, then the bridges are
+// disabled: a coasting rotor carries its joint on by up to 23 deg (docs/simulation.md, "Brake
+// against coast").
 constexpr u32 k_fault_brake_still_us = 20000;
 constexpr u32 k_fault_brake_max_us = 300000;
 
@@ -325,6 +326,7 @@ class WormController {
     v_set_ = Vec3<T>{};
     alpha_set_ = Vec3<T>{};
     w_meas_ = Vec3<T>{};  // from rest
+    brake_us_ = 0;        // a jog's braking ends: position control holds from here
     collision_.reset(a_meas_);
     stall_.reset(raw_);
     speed_.reset();
@@ -429,6 +431,8 @@ class WormController {
         model_, model_.canonical_rad[0], model_.canonical_rad[1], model_.canonical_rad[2]));
   }
 
+  // Brakes the motors while brake_us_ lasts and an encoder still counts; then outputs off.
+  void brake_to_rest(u32 now_us, u32 dt_us);
   void jog_cycle(u32 dt_us);
   // The bridge commands for the axis voltages `v` (V, mean across each motor) and the voltages
   // they apply; `drive` the request as a fraction of full drive, for the stall monitor.
@@ -509,7 +513,7 @@ class WormController {
   CollisionMonitor<T> collision_;
   LinkWatchdog link_;
   u32 fk_accum_us_ = 0;
-  u32 brake_us_ = 0;  // after a fault: how much longer the motors may be braked
+  u32 brake_us_ = 0;  // after a fault or a jog: how much longer the motors may be braked
 
   // Time.
   u32 last_us_ = 0;

@@ -73,6 +73,9 @@ void WormController<T, Hal>::end_jog() {
   hal_.outputs_off();
   if (calibrated_) hold_at(measured_pose());
   go_idle();
+  // The rotors would coast on (about 10 deg at the joint after a fast jog): the next cycles
+  // brake them to rest, as after a fault (step()).
+  brake_us_ = k_fault_brake_max_us;
 }
 
 template <typename T, typename Hal>
@@ -144,6 +147,7 @@ typename WormController<T, Hal>::Reply WormController<T, Hal>::handle(const prot
         return refuse(Status::InvalidArgument, static_cast<i8>(m + 1), duty, static_cast<T>(100));
       }
       if (state_ != protocol::State::Jogging) {
+        brake_us_ = 0;  // a jog's braking ends when the next jog starts
         stall_.reset(raw_);
         speed_.reset();
         w_meas_ = Vec3<T>{};  // from rest

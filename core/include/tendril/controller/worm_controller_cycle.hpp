@@ -77,21 +77,11 @@ void WormController<T, Hal>::step(u32 now_us) {
   if (state_ == protocol::State::Alarm) {
     // Nothing drives while latched: first the motors are braked until they stand still, then
     // (and every cycle after) the bridges are disabled.
-    bool still = true;
-    for (usize i = 0; i < 3; ++i)
-      still = still && now_us - last_change_us_[i] >= k_fault_brake_still_us;
-    if (brake_us_ > 0 && !still) {
-      brake_us_ -= dt_us < brake_us_ ? dt_us : brake_us_;
-      control::HBridgeCommand brake[3];
-      for (usize i = 0; i < 3; ++i)
-        brake[i] = control::HBridgeCommand{bridges_[i].pwm_top, false, true};
-      hal_.write_bridges(brake);
-    } else {
-      brake_us_ = 0;
-      hal_.outputs_off();
-    }
+    brake_to_rest(now_us, dt_us);
     return;
   }
+  // A jog just ended: its motors are braked to rest the same way (Idle, not driven).
+  if (brake_us_ > 0 && !driven_state()) brake_to_rest(now_us, dt_us);
 
   const u32 timeout_us = static_cast<u32>(params_[ParamId::LinkTimeoutMs]) * 1000u;
   if (timeout_us > 0 && moving_state() && !stopping_ && link_.silence_us(now_us) > timeout_us) {
@@ -117,6 +107,23 @@ void WormController<T, Hal>::step(u32 now_us) {
       break;
     default:
       break;
+  }
+}
+
+template <typename T, typename Hal>
+void WormController<T, Hal>::brake_to_rest(u32 now_us, u32 dt_us) {
+  bool still = true;
+  for (usize i = 0; i < 3; ++i)
+    still = still && now_us - last_change_us_[i] >= k_fault_brake_still_us;
+  if (brake_us_ > 0 && !still) {
+    brake_us_ -= dt_us < brake_us_ ? dt_us : brake_us_;
+    control::HBridgeCommand brake[3];
+    for (usize i = 0; i < 3; ++i)
+      brake[i] = control::HBridgeCommand{bridges_[i].pwm_top, false, true};
+    hal_.write_bridges(brake);
+  } else {
+    brake_us_ = 0;
+    hal_.outputs_off();
   }
 }
 
