@@ -29,7 +29,8 @@
 //
 // A current of zero is coasting (duty 0), not braking: the worm gears hold the arm, and a
 // brake would draw a current from any back-EMF above the brake path's 1.6 V. Units: V, A,
-// ohm, H, s; duty as a fraction 0..1. Everything is a closed form (one square root).
+// ohm, H, s; duty as a fraction 0..1. Everything is a closed form (one square root), with the
+// model's constants gathered once into a DriveMap.
 #pragma once
 
 #include "tendril/control/hbridge.hpp"
@@ -60,6 +61,24 @@ constexpr DriveModel<T> l298n_fast_decay(T supply_v, T r_ohm) {
       r_ohm,    static_cast<T>(2e-3), static_cast<T>(50e-6)};
 }
 
+// The map's constants, derived from a DriveModel once (when a parameter changes) so that a
+// cycle divides twice per motor and direction instead of about fourteen times. With
+// Vd_rv = Vs - V0 and the sum S = Vd_rv + Vr the two regimes above become
+//
+//   continuous:      i = (D S - Vr - E) / (R + D r)          D = (R i + E + Vr) / (S - r i)
+//   discontinuous:   i = D^2 (T S / 2L) (Vd_rv - E) / (Vr + E)
+//                    D = sqrt((2L / T S) i (Vr + E) / (Vd_rv - E))
+template <typename T>
+struct DriveMap {
+  DriveModel<T> model;
+  T drive_v;     // Vd_rv = Vs - V0 (V)
+  T sum_v;       // S = Vd_rv + Vr (V)
+  T inv_r;       // 1 / R (1/ohm)
+  T disc_i;      // T S / 2L (1/ohm): the discontinuous current's factor
+  T disc_d;      // 2L / T S (ohm), its inverse
+  T inv_full_v;  // 1 / full_drive_v() (1/V)
+};
+
 // The largest mean voltage full drive gives across a stalled motor (V): the controllers'
 // output limit, Vs - V0 - r i at the stall current.
 template <typename T>
@@ -68,32 +87,54 @@ inline T full_drive_v(const DriveModel<T>& m) {
   return v - m.drive_r_ohm * v / (m.motor_r_ohm + m.drive_r_ohm);
 }
 
+// The constants of `m` (every division of the map that does not depend on the cycle's inputs).
+template <typename T>
+inline DriveMap<T> make_drive_map(const DriveModel<T>& m) {
+  DriveMap<T> d{};
+  d.model = m;
+  d.drive_v = m.supply_v - m.drive_drop_v;
+  d.sum_v = d.drive_v + m.return_v;
+  d.inv_r = static_cast<T>(1) / m.motor_r_ohm;
+  d.disc_i = m.pwm_period_s * d.sum_v / (static_cast<T>(2) * m.motor_l_h);
+  d.disc_d = static_cast<T>(2) * m.motor_l_h / (m.pwm_period_s * d.sum_v);
+  d.inv_full_v = static_cast<T>(1) / full_drive_v(m);
+  return d;
+}
+
 // Mean armature current (A, + forward) at ENABLE duty `duty` (0..1) driving in direction
 // `dir` (+1 forward, -1 reverse) with back-EMF `emf_v` (V, + when turning forward).
 template <typename T>
-inline T mean_current(const DriveModel<T>& m, T duty, i8 dir, T emf_v) {
+inline T mean_current(const DriveMap<T>& k, T duty, i8 dir, T emf_v) {
   if (!(duty > 0) || dir == 0) return 0;
+  const DriveModel<T>& m = k.model;
   const T d = duty > 1 ? static_cast<T>(1) : duty;
   const T e = dir > 0 ? emf_v : -emf_v;  // back-EMF in the driven direction
-  const T vdrv = m.supply_v - m.drive_drop_v;
-  if (!(vdrv > e)) return 0;  // turning faster than the drive can push: no current starts
-  const T cont = (d * vdrv - (1 - d) * m.return_v - e) / (m.motor_r_ohm + d * m.drive_r_ohm);
-  T i = cont;
-  if (d < 1 && m.return_v + e > 0) {
-    const T s1 = (vdrv - e) / m.motor_l_h, s2 = (m.return_v + e) / m.motor_l_h;
-    const T ton = d * m.pwm_period_s;
-    const T disc = s1 * ton * ton * (1 + s1 / s2) / (2 * m.pwm_period_s);
+  if (!(k.drive_v > e)) return 0;  // turning faster than the drive can push: no current starts
+  T i = (d * k.sum_v - m.return_v - e) / (m.motor_r_ohm + d * m.drive_r_ohm);
+  const T re = m.return_v + e;
+  if (d < 1 && re > 0) {
+    const T disc = d * d * k.disc_i * (k.drive_v - e) / re;
     if (disc > i) i = disc;
   }
   if (i < 0) i = 0;
   return dir > 0 ? i : -i;
 }
 
+template <typename T>
+inline T mean_current(const DriveModel<T>& m, T duty, i8 dir, T emf_v) {
+  return mean_current(make_drive_map(m), duty, dir, emf_v);
+}
+
 // The mean voltage across the motor (V) that a command gives with back-EMF `emf_v`: E + R i.
 // Braking commands are treated as coasting (the controller never brakes in the loop).
 template <typename T>
+inline T mean_voltage(const DriveMap<T>& k, T duty, i8 dir, T emf_v) {
+  return emf_v + k.model.motor_r_ohm * mean_current(k, duty, dir, emf_v);
+}
+
+template <typename T>
 inline T mean_voltage(const DriveModel<T>& m, T duty, i8 dir, T emf_v) {
-  return emf_v + m.motor_r_ohm * mean_current(m, duty, dir, emf_v);
+  return mean_voltage(make_drive_map(m), duty, dir, emf_v);
 }
 
 template <typename T>
@@ -106,25 +147,30 @@ struct DriveCommand {
 // the current (volts - E) / R, in the smaller duty of the two regimes (the inverse of the
 // larger current), at most full duty. A request within `zero_a` (A) of no current coasts.
 template <typename T>
-inline DriveCommand<T> drive_for_voltage(const DriveModel<T>& m, T volts, T emf_v, T zero_a) {
-  const T want = (volts - emf_v) / m.motor_r_ohm;
+inline DriveCommand<T> drive_for_voltage(const DriveMap<T>& k, T volts, T emf_v, T zero_a) {
+  const DriveModel<T>& m = k.model;
+  const T want = (volts - emf_v) * k.inv_r;
   if (!math::isfinite(want) || math::fabs(want) <= zero_a) return DriveCommand<T>{0, 0};
   const i8 dir = want > 0 ? 1 : -1;
   const T i = math::fabs(want);
   const T e = dir > 0 ? emf_v : -emf_v;
-  const T vdrv = m.supply_v - m.drive_drop_v;
-  if (!(vdrv > e)) return DriveCommand<T>{0, 0};  // nothing this direction can do
+  if (!(k.drive_v > e)) return DriveCommand<T>{0, 0};  // nothing this direction can do
   T d = static_cast<T>(1);
-  const T den = vdrv + m.return_v - m.drive_r_ohm * i;
+  const T den = k.sum_v - m.drive_r_ohm * i;
   if (den > 0) d = (m.motor_r_ohm * i + e + m.return_v) / den;
-  if (m.return_v + e > 0) {
-    const T s1 = (vdrv - e) / m.motor_l_h, s2 = (m.return_v + e) / m.motor_l_h;
-    const T dd = math::sqrt(2 * i / (s1 * m.pwm_period_s * (1 + s1 / s2)));
+  const T re = m.return_v + e;
+  if (re > 0) {
+    const T dd = math::sqrt(k.disc_d * i * re / (k.drive_v - e));
     if (dd < d) d = dd;
   }
   if (d > 1) d = 1;
   if (!(d > 0)) return DriveCommand<T>{0, 0};
   return DriveCommand<T>{d, dir};
+}
+
+template <typename T>
+inline DriveCommand<T> drive_for_voltage(const DriveModel<T>& m, T volts, T emf_v, T zero_a) {
+  return drive_for_voltage(make_drive_map(m), volts, emf_v, zero_a);
 }
 
 // The bridge command (compare value of `pwm_top`) for a drive command; `reversed` for a motor

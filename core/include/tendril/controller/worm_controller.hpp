@@ -212,7 +212,7 @@ class WormController {
       soft_.joint_rad[j].max = deg(p.v[static_cast<usize>(ParamId::J1MinDeg) + 2 * j + 1]);
     }
     for (usize i = 0; i < 3; ++i) bridges_[i] = control::l298n_worm_arm_params<T>();
-    drive_ = l298n_fast_decay(model_.drive.supply_v, p[ParamId::MotorROhm]);
+    drive_ = make_drive_map(l298n_fast_decay(model_.drive.supply_v, p[ParamId::MotorROhm]));
     collision_params_ = CollisionParams<T>{p[ParamId::CollisionV],
                                            ms(p[ParamId::CollisionMs]),
                                            control::worm_velocity_feedforward_v_s_per_rad(model_),
@@ -456,7 +456,7 @@ class WormController {
   control::Pid<T> pid_[3];
   control::PaperPid<T> paper_[3];
   control::HBridgeParams<T> bridges_[3] = {};  // PWM top and wiring of each channel
-  DriveModel<T> drive_{};                      // the L298N's fast-decay output stage
+  DriveMap<T> drive_{};  // the L298N's fast-decay output stage, its constants derived once
   CollisionParams<T> collision_params_{};
   Structure structure_ = Structure::TendrilPid;
   u32 period_us_ = 1000;

@@ -130,7 +130,7 @@ void WormController<T, Hal>::brake_to_rest(u32 now_us, u32 dt_us) {
 template <typename T, typename Hal>
 void WormController<T, Hal>::output_stage(const Vec3<T>& v, control::HBridgeCommand (&cmd)[3],
                                           Vec3<T>& applied, T (&drive)[3]) const {
-  const T full = drive_.supply_v - drive_.drive_drop_v;
+  const T full = drive_.drive_v;
   for (usize i = 0; i < 3; ++i) {
     const T emf = collision_params_.k_emf_v_s * w_meas_[i];
     const DriveCommand<T> d =
@@ -146,7 +146,7 @@ void WormController<T, Hal>::output_stage(const Vec3<T>& v, control::HBridgeComm
 template <typename T, typename Hal>
 void WormController<T, Hal>::jog_cycle(u32 dt_us) {
   Vec3<T> v{};
-  const T full = drive_.supply_v - drive_.drive_drop_v;
+  const T full = drive_.drive_v;
   for (usize i = 0; i < 3; ++i) v[i] = static_cast<T>(jog_dir_[i]) * jog_duty_[i] * full;
   control::HBridgeCommand cmd[3];
   Vec3<T> applied{};
