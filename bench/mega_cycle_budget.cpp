@@ -5,7 +5,10 @@
 // controller's 1 kHz and at the paper's 100 Hz.
 //
 //   tendril_mega_bench [--loop-hz N]... [--command "run circle xy"] [--set "NAME VALUE"]...
-//                      [--elf PATH]
+//                      [--elf PATH] [--functions N]
+//
+// --functions N adds the N functions that take the most MCU cycles of a control cycle
+// themselves, libgcc's float helpers listed per caller.
 #include <cstdlib>
 #include <cstring>
 #include <exception>
@@ -26,11 +29,13 @@ int main(int argc, char** argv) {
       base.command = argv[++i];
     } else if (a == "--set" && i + 1 < argc) {
       base.settings.push_back(argv[++i]);
+    } else if (a == "--functions" && i + 1 < argc) {
+      base.functions = static_cast<std::size_t>(std::strtoul(argv[++i], nullptr, 10));
     } else if (a == "--elf" && i + 1 < argc) {
       base.elf = argv[++i];
     } else if (a == "--help" || a == "-h") {
       std::cout << "usage: tendril_mega_bench [--loop-hz N]... [--command TEXT] [--set \"NAME "
-                   "VALUE\"]... [--elf PATH]\n";
+                   "VALUE\"]... [--elf PATH] [--functions N]\n";
       return 0;
     } else {
       std::cerr << "tendril_mega_bench: unknown argument '" << a << "' (try --help)\n";

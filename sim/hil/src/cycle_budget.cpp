@@ -100,6 +100,9 @@ CycleBudget measure_cycle_budget(const BudgetOptions& options) {
   b.uart_isr = merged(m, {25, 26});
   b.periods = m.period_lengths().size();
   b.peak_stack = m.peak_stack();
+  if (options.profile && options.functions > 0) {
+    b.function_profile = m.function_report(options.functions, m.cycle_times().size());
+  }
   const u64 period_cycles = MegaBoard::k_frequency_hz / std::max<u32>(options.loop_hz, 1);
   b.overruns = static_cast<u64>(std::count_if(m.cycle_times().begin(), m.cycle_times().end(),
                                               [&](u64 c) { return c > period_cycles; }));
@@ -167,6 +170,10 @@ std::string format_budget(const CycleBudget& b) {
   std::snprintf(line, sizeof line, "stack: %u bytes at its deepest, %d bytes of SRAM never used\n",
                 b.peak_stack, 8192 - static_cast<int>(b.size.static_ram()) - b.peak_stack);
   o << line;
+  if (!b.function_profile.empty()) {
+    o << "\nMCU cycles per control cycle by function (its own; the float and other libgcc helpers it calls as one line):\n\n"
+      << b.function_profile;
+  }
   return o.str();
 }
 

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <numeric>
 
 namespace tendril::hil {
@@ -152,6 +153,7 @@ void CycleMonitor::clear() {
   periods_.clear();
   enc_latency_.clear();
   for (auto& s : stages_) s.clear();
+  function_cycles_.clear();
   isr_ = {};
   longest_gap_ = 0;
   worst_cycle_ = 0;
@@ -229,7 +231,13 @@ void CycleMonitor::on_step(const Step& s) {
     period_free_ += s.cycles;
     period_stage_[static_cast<std::size_t>(Stage::Idle)] += s.cycles;
   } else {
-    if (profile_) period_stage_[static_cast<std::size_t>(here)] += s.cycles;
+    if (profile_) {
+      period_stage_[static_cast<std::size_t>(here)] += s.cycles;
+      if (busy_) {
+        const FunctionKey k = stack_.empty() ? FunctionKey{0, 0} : stack_.back().key;
+        function_cycles_[k] += s.cycles;
+      }
+    }
     const u16 op = s.opcode;
     if (op == k_op_reti || (profile_ && op == k_op_ret)) {
       // Back to s.pc_next: drop frames down to the one that returns there.
@@ -247,12 +255,18 @@ void CycleMonitor::on_step(const Step& s) {
       }
     } else if (profile_ && (is_call(op) || is_rcall(op) || op == k_op_icall || op == k_op_eicall)) {
       const u32 ret = s.pc + (is_call(op) ? 4u : 2u);
-      stack_.push_back(Frame{ret, stage_of(s.pc_next, here), false, 0, 0});
+      // A helper called by a helper counts for the function that called the first one.
+      const u32 caller = stack_.empty()                 ? 0u
+                         : stack_.back().key.caller != 0 ? stack_.back().key.caller
+                                                         : stack_.back().key.function;
+      const FunctionKey key{s.pc_next, is_helper(s.pc_next) ? caller : 0u};
+      stack_.push_back(Frame{ret, stage_of(s.pc_next, here), false, 0, 0, key});
     }
   }
   if (s.interrupt) {
     const u64 entry = s.cycle + s.cycles;
-    stack_.push_back(Frame{s.pc_next, isr_stage(s.vector), true, s.vector, entry});
+    stack_.push_back(Frame{s.pc_next, isr_stage(s.vector), true, s.vector, entry,
+                           FunctionKey{s.pc_next, 0}});
     if (s.vector >= k_vector_int0 && s.vector <= k_vector_int7) {
       u64& at = edge_at_[s.vector - k_vector_int0];
       if (at != 0) {
@@ -264,6 +278,50 @@ void CycleMonitor::on_step(const Step& s) {
       last_tick_entry_ = entry;
     }
   }
+}
+
+bool CycleMonitor::is_helper(u32 address) {
+  auto it = helper_cache_.find(address);
+  if (it != helper_cache_.end()) return it->second;
+  const ElfSymbol* f = board_.image().function_at(address);
+  const bool h = f != nullptr && f->name.rfind("__", 0) == 0;
+  helper_cache_[address] = h;
+  return h;
+}
+
+std::string CycleMonitor::function_report(std::size_t count, u64 cycles) const {
+  // The helpers merged per caller: "float arithmetic" of that function.
+  std::map<FunctionKey, u64> merged;
+  u64 total = 0;
+  for (const auto& [k, c] : function_cycles_) {
+    merged[k.caller != 0 ? FunctionKey{1, k.caller} : k] += c;
+    total += c;
+  }
+  std::vector<std::pair<u64, FunctionKey>> v;
+  for (const auto& [k, c] : merged) v.push_back({c, k});
+  std::sort(v.begin(), v.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
+  auto name = [&](u32 a) -> std::string {
+    if (a == 0) return "(main loop)";
+    const ElfSymbol* f = board_.image().function_at(a);
+    std::string n = f ? f->name : "?";
+    if (n.size() > 110) n = n.substr(0, 110) + "...";
+    return n;
+  };
+  const double per = cycles ? static_cast<double>(cycles) : 1.0;
+  std::string out;
+  char b[64];
+  std::snprintf(b, sizeof b, "%9.0f  (all, per control cycle)\n", static_cast<double>(total) / per);
+  out += b;
+  for (std::size_t i = 0; i < v.size() && i < count; ++i) {
+    std::snprintf(b, sizeof b, "%9.0f  ", static_cast<double>(v[i].first) / per);
+    if (v[i].second.caller != 0) {
+      out += b + std::string("float/libgcc helpers <- ") + name(v[i].second.caller);
+    } else {
+      out += b + name(v[i].second.function);
+    }
+    out += "\n";
+  }
+  return out;
 }
 
 void CycleMonitor::on_reset(u64) {

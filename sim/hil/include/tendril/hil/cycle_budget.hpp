@@ -33,6 +33,7 @@ struct BudgetOptions {
   std::vector<std::string> settings = mega_gain_settings();  // `set NAME VALUE` before calibrating
   double time_limit_s = 8;                                   // simulated, after the command's reply
   bool profile = true;                                       // per-stage figures (slower)
+  std::size_t functions = 0;  // with profile: list this many functions by their own cycles
 };
 
 struct CycleBudget {
@@ -51,6 +52,7 @@ struct CycleBudget {
   u64 overruns = 0;  // periods whose cycle took longer than the period
   ImageSize size{};
   u16 peak_stack = 0;         // deepest stack seen (bytes below the top of SRAM)
+  std::string function_profile;  // options.functions > 0: CycleMonitor::function_report()
 };
 
 // Runs the scenario; std::runtime_error if the firmware does not answer.

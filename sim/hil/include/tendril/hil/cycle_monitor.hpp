@@ -24,6 +24,7 @@
 
 #include <array>
 #include <cstdint>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -103,6 +104,22 @@ class CycleMonitor : public StepObserver {
   // between two cycle starts.
   u64 longest_gap() const { return longest_gap_; }
 
+  // Profiling only: MCU cycles spent in each function itself (its callees apart) while the
+  // loop-busy pin is high, keyed by the function's entry address; libgcc's helpers (names
+  // starting with "__": the float operations) are keyed by helper and caller, so the float
+  // work of each function shows. Address 0: code outside any call.
+  struct FunctionKey {
+    u32 function;
+    u32 caller;  // for a helper: the function that called it; 0 otherwise
+    bool operator<(const FunctionKey& o) const {
+      return function != o.function ? function < o.function : caller < o.caller;
+    }
+  };
+  const std::map<FunctionKey, u64>& function_cycles() const { return function_cycles_; }
+  // The profile as lines "cycles-per-control-cycle name [<- caller]", largest first, the
+  // first `count` of them, divided by `cycles` control cycles.
+  std::string function_report(std::size_t count, u64 cycles) const;
+
   void on_step(const Step& s) override;
   void on_reset(u64 cycle) override;
 
@@ -113,7 +130,9 @@ class CycleMonitor : public StepObserver {
     bool isr;
     u8 vector;
     u64 entry;
+    FunctionKey key{0, 0};  // the function running in this frame (profiling)
   };
+  bool is_helper(u32 function_address);
   Stage stage_of(u32 function_address, Stage inherited);
   void busy_edge(bool high, u64 cycle);
   void end_period(u64 cycle);
@@ -124,6 +143,8 @@ class CycleMonitor : public StepObserver {
   u8 busy_mask_;
   std::vector<Frame> stack_;
   std::vector<std::pair<u32, Stage>> stage_cache_;  // function address -> stage (sorted)
+  std::map<u32, bool> helper_cache_;                 // function address -> a libgcc helper
+  std::map<FunctionKey, u64> function_cycles_;
   std::array<u64, k_stage_count> period_stage_{};
   std::array<std::vector<u64>, k_stage_count> stages_;
   std::array<IsrStats, MegaBoard::k_vector_count> isr_{};
