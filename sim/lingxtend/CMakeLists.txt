@@ -1,7 +1,9 @@
 # The virtual LingXtend drives: servo axis physics, CiA 402 drives on a simulated CAN bus, the
 # mobile base (docs/simulation.md, "LingXtend drives").
 add_library(tendril_sim_lingxtend STATIC
+  src/drive.cpp
   src/servo_axis.cpp
+  src/simulated_bus.cpp
   src/servo_params.cpp)
 # The simulated bus implements the host's can::Bus, a header-only interface: the host library
 # itself is not needed (only the SLCAN adapter, which serves a pty, links it).
