@@ -34,6 +34,7 @@ add_library(tendril_host
   src/analysis/workspace_figures.cpp
   src/analysis/workspace_report.cpp
   src/analysis/worm3dof_arm.cpp
+  src/can/slcan_bus.cpp
   src/can/slcan_codec.cpp
   src/link/device_server.cpp
   src/link/fd_stream.cpp

@@ -58,6 +58,11 @@ class Bus {
   virtual const std::string& name() const = 0;
   // The bit rate (bit/s) the bus runs at: the master checks that a cycle's frames fit.
   virtual std::uint32_t bitrate() const = 0;
+  // Frames send() accepted that the transport refused later, since it was opened. An SLCAN
+  // adapter answers each frame line after the fact, with BELL when its transmit queue is full
+  // or the bus is off; receive() counts those. A rise means frames were lost, as a false send()
+  // does. 0 for transports that know at send() time (SocketCAN, the simulated bus).
+  virtual std::uint64_t refused_after_send() const { return 0; }
 };
 
 }  // namespace tendril::can
