@@ -24,7 +24,7 @@
 
 namespace tendril::sim::lingxtend {
 
-// Physics substep (us): 40 kHz, well inside the stiffest mode (theta4, ~250 Hz).
+// Physics substep (us): 40 kHz, 250 steps per period of the stiffest mode (theta4, 160 Hz).
 inline constexpr std::uint64_t k_substep_us = 25;
 
 // How the axis follows its setpoint: CiA 402 modes 8, 9, 10.
