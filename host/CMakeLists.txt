@@ -34,6 +34,9 @@ add_library(tendril_host
   src/analysis/workspace_figures.cpp
   src/analysis/workspace_report.cpp
   src/analysis/worm3dof_arm.cpp
+  src/can/servo_bus_bring_up.cpp
+  src/can/servo_bus_master.cpp
+  src/can/servo_bus_receive.cpp
   src/can/slcan_bus.cpp
   src/can/slcan_codec.cpp
   src/link/device_server.cpp

@@ -1,0 +1,8 @@
+# Tests of the host's CAN side (host/include/tendril/can).
+
+# The servo-bus master against scripted CiA 402 drives (fake_servo_bus.hpp): bring-up, the
+# cycle, and every fault class.
+tendril_add_test(servo_bus_master_test
+  SOURCES fake_servo_bus.cpp servo_bus_bring_up_test.cpp servo_bus_cycle_test.cpp
+          servo_bus_fault_test.cpp
+  LIBS tendril::host)
