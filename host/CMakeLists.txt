@@ -34,11 +34,13 @@ add_library(tendril_host
   src/analysis/workspace_figures.cpp
   src/analysis/workspace_report.cpp
   src/analysis/worm3dof_arm.cpp
+  src/can/open_bus.cpp
   src/can/servo_bus_bring_up.cpp
   src/can/servo_bus_master.cpp
   src/can/servo_bus_receive.cpp
   src/can/slcan_bus.cpp
   src/can/slcan_codec.cpp
+  src/can/socketcan_bus.cpp
   src/link/device_server.cpp
   src/link/fd_stream.cpp
   src/link/line_assembler.cpp

@@ -3,7 +3,8 @@
 # The rapidcheck properties run with a fixed seed (RC_PARAMS).
 find_package(Threads REQUIRED)
 
-add_executable(can_transport_test slcan_codec_test.cpp slcan_bus_test.cpp)
+add_executable(can_transport_test slcan_codec_test.cpp slcan_bus_test.cpp socketcan_bus_test.cpp
+               open_bus_test.cpp)
 target_link_libraries(can_transport_test PRIVATE tendril::core tendril::host tendril_test_main
                       rapidcheck rapidcheck_gtest Threads::Threads)
 gtest_discover_tests(can_transport_test DISCOVERY_TIMEOUT 60

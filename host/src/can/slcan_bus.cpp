@@ -13,6 +13,16 @@ namespace {
 using Clock = std::chrono::steady_clock;
 using slcan::LineSplitter;
 
+// The Sn command of `bitrate`; BusError naming the bus when SLCAN has none.
+std::string set_rate_command(const std::string& name, std::uint32_t bitrate) {
+  std::string c = slcan::bitrate_command(bitrate);
+  if (c.empty()) {
+    throw BusError(name + ": " + std::to_string(bitrate) +
+                   " bit/s is not an SLCAN bit rate (S0..S8: " + slcan::bitrate_list() + ")");
+  }
+  return c;
+}
+
 // "S8" for messages: the command without its CR.
 std::string shown(std::string_view command) {
   return slcan::printable(command.substr(0, command.size() - 1));
@@ -24,11 +34,7 @@ SlcanBus::SlcanBus(std::unique_ptr<link::ByteStream> stream, std::uint32_t bitra
                    const SlcanOptions& options)
     : stream_(std::move(stream)), bitrate_(bitrate), options_(options) {
   name_ = "slcan " + stream_->name();
-  const std::string set_rate = slcan::bitrate_command(bitrate);
-  if (set_rate.empty()) {
-    throw BusError(name_ + ": " + std::to_string(bitrate) +
-                   " bit/s is not an SLCAN bit rate (S0..S8: " + slcan::bitrate_list() + ")");
-  }
+  const std::string set_rate = set_rate_command(name_, bitrate);
   // Whatever an earlier program left in the input is not an answer to us.
   try {
     char junk[256];
@@ -50,6 +56,7 @@ SlcanBus::SlcanBus(std::unique_ptr<link::ByteStream> stream, std::uint32_t bitra
 
 std::unique_ptr<SlcanBus> SlcanBus::open(const std::string& path, std::uint32_t bitrate,
                                          const SlcanOptions& options) {
+  set_rate_command("slcan " + path, bitrate);  // before the port is touched
   std::unique_ptr<link::ByteStream> port;
   try {
     link::SerialOptions serial;
