@@ -11,3 +11,11 @@ add_library(tendril_sim_lingxtend STATIC
 target_include_directories(tendril_sim_lingxtend PUBLIC include ${PROJECT_SOURCE_DIR}/host/include)
 target_link_libraries(tendril_sim_lingxtend PUBLIC tendril::core)
 add_library(tendril::sim_lingxtend ALIAS tendril_sim_lingxtend)
+
+# The emulated SLCAN adapter: the simulated bus served on a pty (links the host's pty and
+# SLCAN codec).
+find_package(Threads REQUIRED)
+add_library(tendril_sim_lingxtend_slcan STATIC src/slcan_adapter.cpp)
+target_link_libraries(tendril_sim_lingxtend_slcan
+  PUBLIC tendril::sim_lingxtend tendril::host Threads::Threads)
+add_library(tendril::sim_lingxtend_slcan ALIAS tendril_sim_lingxtend_slcan)
