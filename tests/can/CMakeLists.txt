@@ -6,3 +6,8 @@ tendril_add_test(servo_bus_master_test
   SOURCES fake_servo_bus.cpp servo_bus_bring_up_test.cpp servo_bus_cycle_test.cpp
           servo_bus_fault_test.cpp
   LIBS tendril::host)
+
+# The servo-bus master on the simulated LingXtend bus and drives (sim/lingxtend).
+tendril_add_test(servo_bus_sim_test
+  SOURCES servo_bus_sim_test.cpp
+  LIBS tendril::host tendril::sim_lingxtend)

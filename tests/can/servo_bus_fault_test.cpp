@@ -140,6 +140,34 @@ TEST_F(FaultTest, FrameStormIsABusOverloadThatCycle) {
   EXPECT_TRUE(contains(master.last_fault_message(), "0x7FF")) << master.last_fault_message();
 }
 
+TEST_F(FaultTest, StormOfADrivesOwnFramesIsABusOverload) {
+  // 60 heartbeats of slider 1 in one cycle: frames of the layout, but far more than six drives
+  // send (12 TPDOs per SYNC and one late cycle, a heartbeat each per 50 ms, an EMCY and an SDO
+  // answer each: 42 in a 16.7 ms window).
+  for (int i = 0; i < 60; ++i)
+    bus.push(canopen::nmt::heartbeat_frame(1, canopen::nmt::State::Operational));
+  const BusReport r = cycle();
+  EXPECT_EQ(r.status, Status::BusOverload);
+  EXPECT_EQ(r.axis, 6);
+  EXPECT_TRUE(contains(master.last_fault_message(), "more than the 42 six drives can send"))
+      << master.last_fault_message();
+}
+
+TEST_F(FaultTest, TwoStrayForeignFramesAreTolerated) {
+  Frame f{};
+  f.id = 0x7E5;  // an LSS answer, say
+  f.dlc = 8;
+  bus.push(f);
+  bus.push(f);
+  EXPECT_EQ(cycle().status, Status::Ok) << master.last_fault_message();
+  bus.push(f);
+  bus.push(f);
+  bus.push(f);
+  EXPECT_EQ(cycle().status, Status::BusOverload);
+  EXPECT_TRUE(contains(master.last_fault_message(), "that none of the six drives sends"))
+      << master.last_fault_message();
+}
+
 TEST_F(FaultTest, NormalTrafficWithEmcyAndHeartbeatsIsNoOverload) {
   // A cycle's worth of extra but plausible frames: an EMCY reset from each drive.
   for (u8 axis = 0; axis < 6; ++axis) bus.send_emcy(axis, 0x0000, 0);

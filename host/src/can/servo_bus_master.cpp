@@ -55,6 +55,7 @@ void ServoBusMaster::reset_cyclic_state() {
   sync_sent_ = false;
   sync_judged_ = true;
   window_frames_ = 0;
+  window_foreign_ = 0;
   window_syncs_ = 0;
   window_bits_ = 0;
   window_overload_ = false;
@@ -68,6 +69,7 @@ void ServoBusMaster::arm(u32 now_us) {
   for (Drive& d : drives_) d.heartbeat_us = now_us;
   last_sync_us_ = now_us;
   next_sync_us_ = now_us;
+  last_write_us_ = now_us;
   window_start_us_ = now_us;
 }
 
@@ -205,9 +207,14 @@ void ServoBusMaster::write(const Command (&cmd)[k_axes], u32 now_us) {
     d.target_velocity = lx::to_counts<double>(axis, c.velocity);
     d.target_torque = lx::to_torque_per_mille<double>(axis, c.effort);
   }
-  // Due when within a quarter period of the schedule, so a loop at the sync rate with a little
-  // jitter sends every time.
-  const i32 early_us = static_cast<i32>(config_.sync_period.count() / 4);
+  // Due a little early, so that a loop running at the sync rate with some jitter sends every
+  // time: by up to half the time between write() calls, and at most a quarter period. A loop
+  // much faster than the syncs then sends them on time.
+  const u32 interval_us = now_us - last_write_us_;
+  last_write_us_ = now_us;
+  const u32 quarter_us = static_cast<u32>(config_.sync_period.count() / 4);
+  const i32 early_us =
+      static_cast<i32>(interval_us / 2 < quarter_us ? interval_us / 2 : quarter_us);
   if (sync_sent_ && static_cast<i32>(now_us - next_sync_us_) < -early_us) return;
   drain(now_us);
   check_heartbeats(now_us);
@@ -241,6 +248,7 @@ void ServoBusMaster::close_window(u32 now_us) {
     if (load > stats_.max_bus_load_per_mille) stats_.max_bus_load_per_mille = load;
   }
   window_frames_ = 0;
+  window_foreign_ = 0;
   window_syncs_ = 0;
   window_bits_ = 0;
   window_overload_ = false;
@@ -272,15 +280,16 @@ void ServoBusMaster::send_cycle(u32 now_us) {
   if (!send(sync) && refused++ == 0) first_refused_id = sync.id;
   ++stats_.syncs;
   ++window_syncs_;
+  const u32 period_us = static_cast<u32>(config_.sync_period.count());
+  next_sync_us_ += period_us;
+  if (!sync_sent_ || static_cast<i32>(now_us - next_sync_us_) >= static_cast<i32>(period_us)) {
+    // The first SYNC, or the loop paused and fell behind: the schedule starts from this one.
+    next_sync_us_ = now_us + period_us;
+  }
   sync_sent_ = true;
   sync_judged_ = false;
   last_sync_us_ = now_us;
   for (Drive& d : drives_) d.tpdo1_since_sync = false;
-  const u32 period_us = static_cast<u32>(config_.sync_period.count());
-  next_sync_us_ += period_us;
-  if (static_cast<i32>(now_us - next_sync_us_) >= static_cast<i32>(period_us)) {
-    next_sync_us_ = now_us + period_us;  // fell behind (the loop paused): restart the schedule
-  }
   if (refused > 0) {
     latch(Status::BusOverload, k_axes, 0,
           "%s refused %u of %u frames of sync %llu (first 0x%03X): transmit queue full or bus "

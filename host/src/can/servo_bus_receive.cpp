@@ -4,10 +4,11 @@
 // What counts as a fault: a TPDO, EMCY or heartbeat of one of the six drives that does not
 // decode (MalformedFrame, that drive); input the transport could not make a frame of
 // (MalformedFrame, the bus); more frames since the last SYNC than the layout lets the drives
-// send (BusOverload); an EMCY, the statusword's fault bit or a nonzero error register, each on
-// its rising edge (ServoFault with the EMCY code); a drive leaving operation enabled or NMT
-// operational on its own, or restarting (ServoFault); a heartbeat silent for
-// k_heartbeat_misses periods (ServoTimeout). Frames of other nodes are counted, not judged.
+// send, or more than two frames no drive of the layout sends (BusOverload); an EMCY, the
+// statusword's fault bit or a nonzero error register, each on its rising edge (ServoFault with the
+// EMCY code); a drive leaving operation enabled or NMT operational on its own, or restarting
+// (ServoFault); a heartbeat silent for k_heartbeat_misses periods (ServoTimeout). Frames of other
+// nodes are not decoded.
 #include <cstdio>
 #include <cstring>
 
@@ -41,6 +42,19 @@ constexpr u32 frame_allowance(u32 syncs, u32 elapsed_us) {
          lx::k_drives * (1u + elapsed_us / (lx::k_heartbeat_ms * 1000u)) + 2u * lx::k_drives;
 }
 
+// Frames from outside the layout tolerated per window (a stray frame of a service tool, say).
+constexpr u32 k_foreign_allowance = 2;
+
+// True for a frame one of the six drives sends in the layout: its TPDO1, TPDO2, EMCY, heartbeat
+// or SDO answer.
+bool from_layout(const Frame& f) {
+  if (f.extended || lx::axis_of(canopen::node_of(f.id)) >= lx::k_drives) return false;
+  const canopen::Service s = canopen::service_of(f);
+  return s == canopen::Service::Tpdo1 || s == canopen::Service::Tpdo2 ||
+         s == canopen::Service::Emcy || s == canopen::Service::Heartbeat ||
+         s == canopen::Service::SdoResponse;
+}
+
 }  // namespace
 
 void ServoBusMaster::drain(u32 now_us) {
@@ -66,6 +80,15 @@ void ServoBusMaster::drain(u32 now_us) {
             bus_.name().c_str(), static_cast<unsigned>(window_frames_),
             (now_us - window_start_us_) / 1000.0, static_cast<unsigned>(allowed),
             static_cast<unsigned>(f.id));
+    }
+    if (!from_layout(f) && ++window_foreign_ > k_foreign_allowance && !window_overload_) {
+      window_overload_ = true;
+      latch(Status::BusOverload, k_axes, 0,
+            "%s: %u frames in %.1f ms since the last SYNC that none of the six drives sends "
+            "(last one 0x%03X%s): a foreign node or a babbling device on the bus",
+            bus_.name().c_str(), static_cast<unsigned>(window_foreign_),
+            (now_us - window_start_us_) / 1000.0, static_cast<unsigned>(f.id),
+            f.extended ? ", extended" : "");
     }
     process(f, now_us);
   }
@@ -156,7 +179,10 @@ void ServoBusMaster::process(const Frame& f, u32 now_us) {
       if (!started_) return;
       if (state == canopen::nmt::State::Operational) {
         d.operational = true;
-      } else if (state == canopen::nmt::State::BootUp) {
+      } else if (state == canopen::nmt::State::BootUp && d.operational) {
+        // Before its first operational heartbeat a boot-up is a late copy from bring-up
+        // (heartbeats have the lowest priority and wait out the SDO traffic); a drive that
+        // really restarts then answers no SYNC and is reported silent.
         d.operational = false;
         latch(Status::ServoFault, axis, 0,
               "restarted (boot-up message): its set-up is lost, bring the bus up again");

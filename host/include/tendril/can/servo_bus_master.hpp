@@ -190,10 +190,12 @@ class ServoBusMaster {
   bool started_ = false;        // NMT start sent (heartbeat states are checked)
   u32 last_sync_us_ = 0;        // when the last SYNC went out
   u32 next_sync_us_ = 0;        // when the next one is due
+  u32 last_write_us_ = 0;       // the previous write() (its interval sets the early margin)
   bool sync_sent_ = false;      // any SYNC since arming
   bool sync_judged_ = true;     // the last SYNC's missing answers were counted
   // Traffic since the last SYNC: frames received (overload check) and bits sent + received.
   u32 window_frames_ = 0;
+  u32 window_foreign_ = 0;  // of them, frames no drive of the layout sends
   u32 window_syncs_ = 0;
   u64 window_bits_ = 0;
   bool window_overload_ = false;
