@@ -130,6 +130,7 @@ inline LimitViolation<T> enforce_limits(const Model<T>& m, Joints<T>& q) {
   const T tol = limit_tolerance<T>();
   for (usize i = 0; i < 4; ++i) {
     const Range<T> r = joint_range(m, i);
+    if (q[i] >= r.min && q[i] <= r.max) continue;  // inside: nothing to clamp
     if (!(q[i] >= r.min - tol && q[i] <= r.max + tol)) {
       return LimitViolation<T>{true, static_cast<u8>(i + 1), q[i], r.min, r.max};
     }
@@ -179,16 +180,32 @@ struct IkResult {
   T reach_max_m;       // L2 + L3
 };
 
+// The model's constants the IK would divide for, derived once (a controller keeps one per
+// model, 12 bytes; a plain inverse() call derives them each time): the elbow's law of cosines
+// as c3 = (r^2 - (L2^2 + L3^2)) / (2 L2 L3) with the reciprocal, and the base-axis tolerance.
+template <typename T>
+struct IkPlan {
+  T l23_sq_m2;         // L2^2 + L3^2
+  T inv_2l2l3_per_m2;  // 1 / (2 L2 L3)
+  T axis_tol_m;        // closer to the base axis than this, theta1 is undetermined
+};
+
+template <typename T>
+inline IkPlan<T> make_ik_plan(const Model<T>& m) {
+  return IkPlan<T>{m.l2_m * m.l2_m + m.l3_m * m.l3_m,
+                   static_cast<T>(1) / (static_cast<T>(2) * m.l2_m * m.l3_m),
+                   static_cast<T>(16) * math::epsilon<T>() * (m.l2_m + m.l3_m + m.l4_m)};
+}
+
 namespace detail {
 
 // One candidate (reach side, elbow branch). Fills `out` with angles and the status.
 template <typename T>
-inline void ik_candidate(const Model<T>& m, const Vec3<T>& p, T rho, Reach reach, Elbow elbow,
-                         T theta1_on_axis, IkResult<T>& out) {
+inline void ik_candidate(const Model<T>& m, const IkPlan<T>& k, const Vec3<T>& p, T rho,
+                         Reach reach, Elbow elbow, T theta1_on_axis, IkResult<T>& out) {
   const T sign = reach == Reach::Front ? static_cast<T>(1) : static_cast<T>(-1);
-  const T axis_tol = static_cast<T>(16) * math::epsilon<T>() * (m.l2_m + m.l3_m + m.l4_m);
   T theta1;
-  if (rho > axis_tol) {
+  if (rho > k.axis_tol_m) {
     theta1 = math::fast_atan2(sign * p[1], sign * p[0]);
   } else {
     theta1 = reach == Reach::Front ? theta1_on_axis : math::wrap_angle(theta1_on_axis + math::pi<T>());
@@ -206,7 +223,7 @@ inline void ik_candidate(const Model<T>& m, const Vec3<T>& p, T rho, Reach reach
   out.reach = reach;
   out.reach_min_m = math::fabs(m.l2_m - m.l3_m);
   out.reach_max_m = m.l2_m + m.l3_m;
-  T c3 = (r2 - m.l2_m * m.l2_m - m.l3_m * m.l3_m) / (static_cast<T>(2) * m.l2_m * m.l3_m);
+  T c3 = (r2 - k.l23_sq_m2) * k.inv_2l2l3_per_m2;
   const T reach_tol = static_cast<T>(16) * math::epsilon<T>();
   if (c3 > static_cast<T>(1) + reach_tol || c3 < static_cast<T>(-1) - reach_tol) {
     out.wrist_distance_m = math::sqrt(r2);
@@ -242,8 +259,9 @@ inline T violation_size(const IkResult<T>& r) {
 // Returns Ok with q inside every joint range, or OutOfReach (no link configuration reaches p),
 // or JointLimit naming the first joint outside its range for the closest candidate, or
 // InvalidArgument for a non-finite target. Never returns angles outside the ranges as Ok.
+// `k` is make_ik_plan(m).
 template <typename T>
-inline IkResult<T> inverse(const Model<T>& m, const Vec3<T>& p_m,
+inline IkResult<T> inverse(const Model<T>& m, const IkPlan<T>& k, const Vec3<T>& p_m,
                            const IkOptions<T>& opt = default_ik_options<T>()) {
   IkResult<T> best{};
   if (!all_finite(p_m) || !math::isfinite(opt.theta1_on_axis_rad)) {
@@ -251,12 +269,18 @@ inline IkResult<T> inverse(const Model<T>& m, const Vec3<T>& p_m,
     return best;
   }
   const T rho = math::hypot(p_m[0], p_m[1]);
-  detail::ik_candidate(m, p_m, rho, Reach::Front, opt.elbow, opt.theta1_on_axis_rad, best);
+  detail::ik_candidate(m, k, p_m, rho, Reach::Front, opt.elbow, opt.theta1_on_axis_rad, best);
   if (best.status == Status::Ok || !opt.allow_back) return best;
   IkResult<T> back{};
-  detail::ik_candidate(m, p_m, rho, Reach::Back, opt.elbow, opt.theta1_on_axis_rad, back);
+  detail::ik_candidate(m, k, p_m, rho, Reach::Back, opt.elbow, opt.theta1_on_axis_rad, back);
   if (back.status == Status::Ok) return back;
   return detail::violation_size(back) < detail::violation_size(best) ? back : best;
+}
+
+template <typename T>
+inline IkResult<T> inverse(const Model<T>& m, const Vec3<T>& p_m,
+                           const IkOptions<T>& opt = default_ik_options<T>()) {
+  return inverse(m, make_ik_plan(m), p_m, opt);
 }
 
 // Every solution inside the joint ranges (front/back, elbow down/up), at most four.
@@ -266,13 +290,14 @@ inline usize inverse_all(const Model<T>& m, const Vec3<T>& p_m, IkResult<T> (&ou
                          T theta1_on_axis_rad = 0) {
   if (!all_finite(p_m)) return 0;
   const T rho = math::hypot(p_m[0], p_m[1]);
+  const IkPlan<T> k = make_ik_plan(m);
   usize n = 0;
   const Reach reaches[2] = {Reach::Front, Reach::Back};
   const Elbow elbows[2] = {Elbow::Down, Elbow::Up};
   for (usize r = 0; r < 2; ++r)
     for (usize e = 0; e < 2; ++e) {
       IkResult<T> c{};
-      detail::ik_candidate(m, p_m, rho, reaches[r], elbows[e], theta1_on_axis_rad, c);
+      detail::ik_candidate(m, k, p_m, rho, reaches[r], elbows[e], theta1_on_axis_rad, c);
       if (c.status == Status::Ok) out[n++] = c;
     }
   return n;

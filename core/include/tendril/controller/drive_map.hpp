@@ -70,13 +70,15 @@ constexpr DriveModel<T> l298n_fast_decay(T supply_v, T r_ohm) {
 //                    D = sqrt((2L / T S) i (Vr + E) / (Vd_rv - E))
 template <typename T>
 struct DriveMap {
-  DriveModel<T> model;
-  T drive_v;     // Vd_rv = Vs - V0 (V)
-  T sum_v;       // S = Vd_rv + Vr (V)
-  T inv_r;       // 1 / R (1/ohm)
-  T disc_i;      // T S / 2L (1/ohm): the discontinuous current's factor
-  T disc_d;      // 2L / T S (ohm), its inverse
-  T inv_full_v;  // 1 / full_drive_v() (1/V)
+  T return_v;     // Vr (V)
+  T drive_r_ohm;  // r (ohm)
+  T motor_r_ohm;  // R (ohm)
+  T drive_v;      // Vd_rv = Vs - V0 (V)
+  T sum_v;        // S = Vd_rv + Vr (V)
+  T inv_r;        // 1 / R (1/ohm)
+  T disc_i;       // T S / 2L (1/ohm): the discontinuous current's factor
+  T disc_d;       // 2L / T S (ohm), its inverse
+  T inv_drive_v;  // 1 / Vd_rv (1/V)
 };
 
 // The largest mean voltage full drive gives across a stalled motor (V): the controllers'
@@ -91,13 +93,15 @@ inline T full_drive_v(const DriveModel<T>& m) {
 template <typename T>
 inline DriveMap<T> make_drive_map(const DriveModel<T>& m) {
   DriveMap<T> d{};
-  d.model = m;
+  d.return_v = m.return_v;
+  d.drive_r_ohm = m.drive_r_ohm;
+  d.motor_r_ohm = m.motor_r_ohm;
   d.drive_v = m.supply_v - m.drive_drop_v;
   d.sum_v = d.drive_v + m.return_v;
   d.inv_r = static_cast<T>(1) / m.motor_r_ohm;
   d.disc_i = m.pwm_period_s * d.sum_v / (static_cast<T>(2) * m.motor_l_h);
   d.disc_d = static_cast<T>(2) * m.motor_l_h / (m.pwm_period_s * d.sum_v);
-  d.inv_full_v = static_cast<T>(1) / full_drive_v(m);
+  d.inv_drive_v = static_cast<T>(1) / d.drive_v;
   return d;
 }
 
@@ -106,15 +110,20 @@ inline DriveMap<T> make_drive_map(const DriveModel<T>& m) {
 template <typename T>
 inline T mean_current(const DriveMap<T>& k, T duty, i8 dir, T emf_v) {
   if (!(duty > 0) || dir == 0) return 0;
-  const DriveModel<T>& m = k.model;
+  const DriveMap<T>& m = k;
   const T d = duty > 1 ? static_cast<T>(1) : duty;
   const T e = dir > 0 ? emf_v : -emf_v;  // back-EMF in the driven direction
   if (!(k.drive_v > e)) return 0;  // turning faster than the drive can push: no current starts
-  T i = (d * k.sum_v - m.return_v - e) / (m.motor_r_ohm + d * m.drive_r_ohm);
+  // The larger regime is found from the numerators and denominators (both denominators are
+  // positive), so that only its current is divided out.
+  const T num = d * k.sum_v - m.return_v - e, den = m.motor_r_ohm + d * m.drive_r_ohm;
   const T re = m.return_v + e;
+  T i;
   if (d < 1 && re > 0) {
-    const T disc = d * d * k.disc_i * (k.drive_v - e) / re;
-    if (disc > i) i = disc;
+    const T disc_num = d * d * k.disc_i * (k.drive_v - e);
+    i = disc_num * den > num * re ? disc_num / re : num / den;
+  } else {
+    i = num / den;
   }
   if (i < 0) i = 0;
   return dir > 0 ? i : -i;
@@ -129,7 +138,7 @@ inline T mean_current(const DriveModel<T>& m, T duty, i8 dir, T emf_v) {
 // Braking commands are treated as coasting (the controller never brakes in the loop).
 template <typename T>
 inline T mean_voltage(const DriveMap<T>& k, T duty, i8 dir, T emf_v) {
-  return emf_v + k.model.motor_r_ohm * mean_current(k, duty, dir, emf_v);
+  return emf_v + k.motor_r_ohm * mean_current(k, duty, dir, emf_v);
 }
 
 template <typename T>
@@ -148,20 +157,26 @@ struct DriveCommand {
 // larger current), at most full duty. A request within `zero_a` (A) of no current coasts.
 template <typename T>
 inline DriveCommand<T> drive_for_voltage(const DriveMap<T>& k, T volts, T emf_v, T zero_a) {
-  const DriveModel<T>& m = k.model;
+  const DriveMap<T>& m = k;
   const T want = (volts - emf_v) * k.inv_r;
   if (!math::isfinite(want) || math::fabs(want) <= zero_a) return DriveCommand<T>{0, 0};
   const i8 dir = want > 0 ? 1 : -1;
   const T i = math::fabs(want);
   const T e = dir > 0 ? emf_v : -emf_v;
   if (!(k.drive_v > e)) return DriveCommand<T>{0, 0};  // nothing this direction can do
-  T d = static_cast<T>(1);
+  // The continuous regime's duty num / den (1 where den <= 0) and the discontinuous one's
+  // sqrt(x / y): the smaller is found by comparing x den^2 with num^2 y (a num <= 0 is the
+  // smaller), then computed alone.
+  const T num = m.motor_r_ohm * i + e + m.return_v;
   const T den = k.sum_v - m.drive_r_ohm * i;
-  if (den > 0) d = (m.motor_r_ohm * i + e + m.return_v) / den;
   const T re = m.return_v + e;
-  if (re > 0) {
-    const T dd = math::sqrt(k.disc_d * i * re / (k.drive_v - e));
-    if (dd < d) d = dd;
+  const T y = k.drive_v - e;  // > 0 here
+  const T x = re > 0 ? k.disc_d * i * re : static_cast<T>(0);
+  T d;
+  if (re > 0 && (den > 0 ? num > 0 && x * den * den < num * num * y : x < y)) {
+    d = math::sqrt(x / y);
+  } else {
+    d = den > 0 ? num / den : static_cast<T>(1);
   }
   if (d > 1) d = 1;
   if (!(d > 0)) return DriveCommand<T>{0, 0};

@@ -211,7 +211,12 @@ class WormController {
       soft_.joint_rad[j].min = deg(p.v[static_cast<usize>(ParamId::J1MinDeg) + 2 * j]);
       soft_.joint_rad[j].max = deg(p.v[static_cast<usize>(ParamId::J1MinDeg) + 2 * j + 1]);
     }
-    for (usize i = 0; i < 3; ++i) bridges_[i] = control::l298n_worm_arm_params<T>();
+    for (usize i = 0; i < 3; ++i) {
+      const control::HBridgeParams<T> b = control::l298n_worm_arm_params<T>();
+      bridges_[i] = Channel{b.pwm_top, b.reversed,
+                            b.pwm_top > 0 ? static_cast<T>(1) / static_cast<T>(b.pwm_top)
+                                          : static_cast<T>(0)};
+    }
     drive_ = make_drive_map(l298n_fast_decay(model_.drive.supply_v, p[ParamId::MotorROhm]));
     collision_params_ = CollisionParams<T>{p[ParamId::CollisionV],
                                            ms(p[ParamId::CollisionMs]),
@@ -219,6 +224,30 @@ class WormController {
                                            ms(p[ParamId::MotorTauMs]),
                                            p[ParamId::CurrentSense] > static_cast<T>(0.5),
                                            p[ParamId::MotorROhm]};
+    derive_cycle_constants();
+  }
+
+  // What the cycle would otherwise divide for, from the model and the parameters: the
+  // soft-float divide costs some 500 MCU cycles on the Mega, a multiply 150.
+  void derive_cycle_constants() {
+    const Params<T>& p = params_;
+    const T one = static_cast<T>(1);
+    a_canon_rad_ = control::worm_axis_targets(worm3dof::complete(
+        model_, model_.canonical_rad[0], model_.canonical_rad[1], model_.canonical_rad[2]));
+    rad_per_count_ = worm3dof::axis_angle_from_counts(model_, 1);
+    // The encoder check's bound is linear in the time step: base + per_s dt.
+    jump_counts_base_ = max_plausible_counts(model_, static_cast<T>(0));
+    jump_counts_per_s_ = max_plausible_counts(model_, one) - jump_counts_base_;
+    axis_speed_max_ = worm3dof::max_axis_speed_rad_s(model_);
+    ik_ = worm3dof::make_ik_plan(model_);
+    for (usize i = 0; i < 3; ++i) {
+      // The acceleration part of the feed-forward, K_e tau_m alpha, enters as c alpha with
+      // c = K_e tau_m / kff (position_cycle()).
+      const T kff = pid_[i].gains().kff;
+      ff_accel_s_[i] = kff > 0 ? collision_params_.k_emf_v_s * collision_params_.tau_s / kff
+                               : static_cast<T>(0);
+    }
+    stall_duty_ = p[ParamId::StallDutyPct] / static_cast<T>(100);
   }
 
   PlanLimits<T> plan_limits() const {
@@ -374,8 +403,8 @@ class WormController {
     const T h = static_cast<T>(0.002);
     const Vec3<T> p0 = motion_.position(tau), p1 = motion_.position(tau + h);
     path_speed = norm(p1 - p0) / h;
-    const worm3dof::IkResult<T> a = worm3dof::inverse(model_, p0),
-                                b = worm3dof::inverse(model_, p1);
+    const worm3dof::IkResult<T> a = worm3dof::inverse(model_, ik_, p0),
+                                b = worm3dof::inverse(model_, ik_, p1);
     if (a.status == Status::Ok && b.status == Status::Ok) {
       axis_rate = (static_cast<T>(1) / h) *
                   (control::worm_axis_targets(b.q) - control::worm_axis_targets(a.q));
@@ -421,14 +450,9 @@ class WormController {
   void measure() {
     for (usize i = 0; i < 3; ++i) {
       const i32 c = static_cast<i32>(static_cast<u32>(raw_[i]) - static_cast<u32>(offset_[i]));
-      a_meas_[i] = worm3dof::axis_angle_from_counts(model_, c) + a_canon_()[i];
+      a_meas_[i] = static_cast<T>(c) * rad_per_count_ + a_canon_rad_[i];
     }
     q_meas_ = worm3dof::joints_from_control(model_, worm3dof::control_from_axis(a_meas_));
-  }
-
-  Vec3<T> a_canon_() const {
-    return control::worm_axis_targets(worm3dof::complete(
-        model_, model_.canonical_rad[0], model_.canonical_rad[1], model_.canonical_rad[2]));
   }
 
   // Brakes the motors while brake_us_ lasts and an encoder still counts; then outputs off.
@@ -455,7 +479,13 @@ class WormController {
   Params<T> params_;
   control::Pid<T> pid_[3];
   control::PaperPid<T> paper_[3];
-  control::HBridgeParams<T> bridges_[3] = {};  // PWM top and wiring of each channel
+  // Each bridge channel as the cycle uses it (from control::l298n_worm_arm_params()).
+  struct Channel {
+    u16 pwm_top;  // compare value of full duty
+    bool reversed;
+    T inv_top;    // 1 / pwm_top
+  };
+  Channel bridges_[3] = {};
   DriveMap<T> drive_{};  // the L298N's fast-decay output stage, its constants derived once
   CollisionParams<T> collision_params_{};
   Structure structure_ = Structure::TendrilPid;
@@ -514,6 +544,16 @@ class WormController {
   LinkWatchdog link_;
   u32 fk_accum_us_ = 0;
   u32 brake_us_ = 0;  // after a fault or a jog: how much longer the motors may be braked
+
+  // Derived from the model and the parameters (derive_cycle_constants()).
+  worm3dof::IkPlan<T> ik_{};  // the execution IK's constants
+  Vec3<T> a_canon_rad_{};     // the canonical posture's axis angles (rad)
+  T rad_per_count_ = 0;       // axis angle of one encoder count (rad)
+  T jump_counts_base_ = 0;    // max_plausible_counts() = base + per_s dt (counts)
+  T jump_counts_per_s_ = 0;   // (counts/s)
+  T axis_speed_max_ = 0;      // unloaded drive-axis speed (rad/s)
+  T ff_accel_s_[3] = {0, 0, 0};  // acceleration feed-forward per axis, K_e tau_m / kff (s)
+  T stall_duty_ = 0;          // the stall monitor's duty threshold (fraction)
 
   // Time.
   u32 last_us_ = 0;

@@ -32,7 +32,8 @@ void WormController<T, Hal>::step(u32 now_us) {
   const T dt = static_cast<T>(dt_us) * static_cast<T>(1e-6);
 
   hal_.read_encoders(raw_);
-  const Fault<T> jump = check_encoder_jumps(prev_raw_, raw_, max_plausible_counts(model_, dt));
+  const Fault<T> jump =
+      check_encoder_jumps(prev_raw_, raw_, jump_counts_base_ + jump_counts_per_s_ * dt);
   for (usize i = 0; i < 3; ++i) {
     if (raw_[i] != prev_raw_[i]) last_change_us_[i] = now_us;
     prev_raw_[i] = raw_[i];
@@ -43,12 +44,14 @@ void WormController<T, Hal>::step(u32 now_us) {
     // The speed behind the back-EMF the drive map needs: one encoder count per 1 ms cycle is
     // 0.3 rad/s (4 V of back-EMF), so it is low-passed (k_speed_filter_s).
     // At most twice the unloaded speed, as the encoder check allows: a glitch the jump check
-    // catches must not leave a huge back-EMF in the filter.
-    const T k = dt / (static_cast<T>(k_speed_filter_s) + dt);
-    const T cap = 2 * worm3dof::max_axis_speed_rad_s(model_);
+    // catches must not leave a huge back-EMF in the filter. With w = da / dt and
+    // k = dt / (tf + dt), w + k (w_in - w) = (tf w + da) / (tf + dt): one division.
+    const T tf = static_cast<T>(k_speed_filter_s);
+    const T r = static_cast<T>(1) / (tf + dt);
+    const T cap = 2 * axis_speed_max_ * dt;  // rad in this step
     for (usize i = 0; i < 3; ++i) {
-      const T w = math::clamp((a_meas_[i] - before[i]) / dt, -cap, cap);
-      w_meas_[i] += k * (w - w_meas_[i]);
+      const T da = math::clamp(a_meas_[i] - before[i], -cap, cap);
+      w_meas_[i] = r * (tf * w_meas_[i] + da);
     }
   }
   if (jump.raised() && state_ != protocol::State::Alarm) raise(jump);
@@ -66,8 +69,7 @@ void WormController<T, Hal>::step(u32 now_us) {
           reduce_ramp_ ? params_[ParamId::MaxSpeedMmS] / static_cast<T>(1000) : endpoint_cap_m_s();
       const Fault<T> f =
           speed_.update(p_meas_, a_meas_, static_cast<T>(fk_accum_us_) * static_cast<T>(1e-6), cap,
-                        worm3dof::max_axis_speed_rad_s(model_),
-                        params_[ParamId::SpeedTolPct] / static_cast<T>(100));
+                        axis_speed_max_, params_[ParamId::SpeedTolPct] / static_cast<T>(100));
       if (f.raised()) raise(f);
     } else {
       speed_.reset();
@@ -130,16 +132,16 @@ void WormController<T, Hal>::brake_to_rest(u32 now_us, u32 dt_us) {
 template <typename T, typename Hal>
 void WormController<T, Hal>::output_stage(const Vec3<T>& v, control::HBridgeCommand (&cmd)[3],
                                           Vec3<T>& applied, T (&drive)[3]) const {
-  const T full = drive_.drive_v;
   for (usize i = 0; i < 3; ++i) {
     const T emf = collision_params_.k_emf_v_s * w_meas_[i];
     const DriveCommand<T> d =
         drive_for_voltage(drive_, v[i], emf, static_cast<T>(k_zero_current_a));
     cmd[i] = bridge_command(d, bridges_[i].pwm_top, bridges_[i].reversed);
-    const DriveCommand<T> back =
-        from_bridge_command<T>(cmd[i], bridges_[i].pwm_top, bridges_[i].reversed);
-    applied[i] = mean_voltage(drive_, back.duty, back.dir, emf);  // coasting: the back-EMF
-    drive[i] = math::min(math::fabs(v[i]) / full, static_cast<T>(1));
+    // The command as applied (from_bridge_command(): the same direction, the duty rounded to
+    // counts; none at all when it rounded to zero).
+    const T back = static_cast<T>(cmd[i].duty) * bridges_[i].inv_top;
+    applied[i] = mean_voltage(drive_, back, d.dir, emf);  // coasting: the back-EMF
+    drive[i] = math::min(math::fabs(v[i]) * drive_.inv_drive_v, static_cast<T>(1));
   }
 }
 
@@ -152,8 +154,7 @@ void WormController<T, Hal>::jog_cycle(u32 dt_us) {
   Vec3<T> applied{};
   T duty[3];
   output_stage(v, cmd, applied, duty);
-  Fault<T> f =
-      stall_.update(duty, raw_, dt_us, params_[ParamId::StallDutyPct] / static_cast<T>(100),
+  Fault<T> f = stall_.update(duty, raw_, dt_us, stall_duty_,
                     static_cast<u32>(params_[ParamId::StallMs]) * 1000u);
   // A jog may bring a joint back inside its range; only going further out than the margin,
   // or 0.2 deg further than where the jog started if that was already outside, trips.
@@ -177,7 +178,7 @@ template <typename T, typename Hal>
 bool WormController<T, Hal>::solve_target(const Vec3<T>& p) {
   worm3dof::IkOptions<T> opt = worm3dof::default_ik_options<T>();
   opt.theta1_on_axis_rad = theta1_hint_;
-  const worm3dof::IkResult<T> ik = worm3dof::inverse(model_, p, opt);
+  const worm3dof::IkResult<T> ik = worm3dof::inverse(model_, ik_, p, opt);
   if (ik.status != Status::Ok) {
     raise(ik_fault(ik, Status::SoftLimit));
     return false;
@@ -231,10 +232,7 @@ void WormController<T, Hal>::position_cycle(u32 dt_us, T dt) {
   Vec3<T> u{};
   for (usize i = 0; i < 3; ++i) {
     if (structure_ == Structure::TendrilPid) {
-      const T kff = pid_[i].gains().kff;
-      const T c =
-          kff > 0 ? collision_params_.k_emf_v_s * collision_params_.tau_s / kff : static_cast<T>(0);
-      u[i] = pid_[i].step(a_set_[i], a_meas_[i], dt, v[i] + c * alpha_set_[i]);
+      u[i] = pid_[i].step(a_set_[i], a_meas_[i], dt, v[i] + ff_accel_s_[i] * alpha_set_[i]);
     } else {
       const T lim = params_.v[i * 5 + 4];
       u[i] = math::clamp(paper_[i].step(a_set_[i], a_meas_[i], dt), -lim, lim);
@@ -247,8 +245,7 @@ void WormController<T, Hal>::position_cycle(u32 dt_us, T dt) {
 
   Fault<T> f = check_following_error(a_set_, a_meas_, deg(params_[ParamId::FollowErrDeg]));
   if (!f.raised()) f = check_soft_limits(soft_, q_meas_, deg(params_[ParamId::SoftMarginDeg]));
-  const Fault<T> stall =
-      stall_.update(duty, raw_, dt_us, params_[ParamId::StallDutyPct] / static_cast<T>(100),
+  const Fault<T> stall = stall_.update(duty, raw_, dt_us, stall_duty_,
                     static_cast<u32>(params_[ParamId::StallMs]) * 1000u);
   if (!f.raised()) f = stall;
   i16 ma[3] = {0, 0, 0};
@@ -257,7 +254,7 @@ void WormController<T, Hal>::position_cycle(u32 dt_us, T dt) {
     // returns through the diodes): the mean motor current is the reading over the duty.
     hal_.read_currents(ma);
     for (usize i = 0; i < 3; ++i) {
-      const T d = static_cast<T>(cmd[i].duty) / static_cast<T>(bridges_[i].pwm_top);
+      const T d = static_cast<T>(cmd[i].duty) * bridges_[i].inv_top;
       const T amps = d > static_cast<T>(0.05) ? static_cast<T>(ma[i]) / d : static_cast<T>(0);
       ma[i] = static_cast<i16>(math::min(amps, static_cast<T>(32767)));
     }

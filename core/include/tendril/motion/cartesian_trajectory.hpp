@@ -61,6 +61,12 @@ class CartesianTrajectory {
       rest_to_rest(static_cast<T>(0), path.segment_length(k), axis_limits(), p);
       segment_end_[k] = duration_ + p.duration;
       duration_ = segment_end_[k];
+      if (k == 0) {
+        // The first segment's profile is kept: a motion's first sample, in a control cycle,
+        // then needs no planning (some 45 000 MCU cycles on the Mega).
+        cached_profile_ = p;
+        cached_segment_ = 0;
+      }
     }
     return Status::Ok;
   }

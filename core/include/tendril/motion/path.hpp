@@ -7,6 +7,7 @@
 // is the timing's business (cartesian_trajectory.hpp).
 #pragma once
 
+#include "tendril/math/fast_math.hpp"
 #include "tendril/math/vec.hpp"
 #include "tendril/port/math.hpp"
 #include "tendril/port/types.hpp"
@@ -74,7 +75,11 @@ struct Path {
         const T len = length();
         const T f = len > 0 ? math::clamp(s / len, static_cast<T>(0), static_cast<T>(1)) : static_cast<T>(0);
         const T ang = f * sweep_rad;
-        return a + (radius_m * math::cos(ang)) * u + (radius_m * math::sin(ang)) * v;
+        // The table-based pair is exact to float rounding within 50 rad (8 turns).
+        const math::SinCos<T> sc = math::fabs(ang) < static_cast<T>(50)
+                                       ? math::fast_sincos(ang)
+                                       : math::SinCos<T>{math::sin(ang), math::cos(ang)};
+        return a + (radius_m * sc.c) * u + (radius_m * sc.s) * v;
       }
       case PathKind::Polyline: {
         const Vec3<T> d = vertex[k + 1] - vertex[k];
