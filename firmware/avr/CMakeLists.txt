@@ -26,12 +26,16 @@ add_executable(tendril-mega
 set_target_properties(tendril-mega PROPERTIES SUFFIX ".elf")
 target_include_directories(tendril-mega PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${TENDRIL_CORE_INCLUDE})
 target_compile_definitions(tendril-mega PRIVATE F_CPU=${f_cpu})
-# -Os: the controller alone is ~80 kB. Warnings are not errors here (the core's own AVR check,
-# tests/avr, is): a warning in a core header must not stop everyone's build.
+# -Os: the controller alone is ~80 kB (-O2 is 10 % faster and 65 % larger: 178 kB).
+# -mcall-prologues shares the register saves of large functions (6.7 kB less, no slower in the
+# cycle: docs/firmware.md); -mrelax lets the linker turn calls within 4 kB into rcall.
+# -flto is not used: with avr-gcc 5.4 the image then overflows the RAM region at the link.
+# Warnings are not errors here (the core's own AVR check, tests/avr, is): a warning in a core
+# header must not stop everyone's build.
 target_compile_options(tendril-mega PRIVATE
-  -mmcu=${mcu} -std=gnu++14 -Os -g -fno-exceptions -fno-rtti -fno-threadsafe-statics
-  -ffunction-sections -fdata-sections -Wall -Wextra)
-target_link_options(tendril-mega PRIVATE -mmcu=${mcu} -Wl,--gc-sections
+  -mmcu=${mcu} -std=gnu++14 -Os -mcall-prologues -mrelax -g -fno-exceptions -fno-rtti
+  -fno-threadsafe-statics -ffunction-sections -fdata-sections -Wall -Wextra)
+target_link_options(tendril-mega PRIVATE -mmcu=${mcu} -mrelax -Wl,--relax -Wl,--gc-sections
                     -Wl,-Map=${CMAKE_CURRENT_BINARY_DIR}/tendril-mega.map)
 target_link_libraries(tendril-mega PRIVATE m)
 
