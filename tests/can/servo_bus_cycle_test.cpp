@@ -3,9 +3,11 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
 #include <vector>
 
 #include "master_fixture.hpp"
+#include "support/sweep.hpp"
 
 namespace tendril::can::test {
 namespace {
@@ -175,6 +177,44 @@ TEST_F(CycleTest, DrivesHoldTheirPositionUntilEnabled) {
   EXPECT_EQ(targets, (std::vector<i32>{1234567, 1234567, 1234567, 1234567, setpoint, setpoint}));
   EXPECT_EQ(bus.drive(3).last_target_velocity,
             static_cast<i32>(std::lround(0.2 * 131072.0 * 50.0 / (2.0 * M_PI))));
+}
+
+TEST_F(CycleTest, RandomSetpointsComeBackWithinHalfACount) {
+  bring_up();
+  ASSERT_GT(enable_all(), 0);
+  // The fake drives follow the target counts exactly: what comes back is the setpoint rounded
+  // to one count, 0.305 um at a slider, 0.96 urad at a joint.
+  std::mt19937 rng(tendril::test::sweep_seed());
+  std::uniform_real_distribution<double> slider(-0.6, 0.6), joint(-3.2, 3.2), rate(-1.0, 1.0);
+  const double count_m = 0.040 / 131072.0, count_rad = 2.0 * M_PI / (131072.0 * 50.0);
+  const long n = tendril::test::sweep_count(200);
+  for (long k = 0; k < n; ++k) {
+    for (int i = 0; i < 6; ++i) {
+      cmd[i] = {ServoMode::Position, i < 2 ? slider(rng) : joint(rng), rate(rng), 0.0};
+    }
+    ASSERT_EQ(cycle().status, Status::Ok) << master.last_fault_message();  // the SYNC
+    ASSERT_EQ(cycle().status, Status::Ok) << master.last_fault_message();  // its TPDOs read
+    for (int i = 0; i < 6; ++i) {
+      const double count = i < 2 ? count_m : count_rad;
+      ASSERT_NEAR(fb[i].position, cmd[i].position, 0.5 * count * (1 + 1e-9)) << "axis " << i;
+      ASSERT_NEAR(fb[i].velocity, cmd[i].velocity, 0.5 * count * (1 + 1e-9)) << "axis " << i;
+    }
+  }
+}
+
+TEST_F(CycleTest, JitteredLoopAtTheSyncRateSendsEveryCycle) {
+  bring_up();
+  std::mt19937 rng(tendril::test::sweep_seed());
+  std::uniform_int_distribution<int> jitter(-3000, 3000);  // +-18 % of 16.667 ms
+  const usize from = bus.attempted.size();
+  const u32 start = now_us;
+  for (int k = 1; k <= 120; ++k) {
+    const u32 t = start + k * period_us() + jitter(rng);
+    bus.advance_to(t);
+    ASSERT_EQ(master.read(fb, t).status, Status::Ok) << master.last_fault_message();
+    master.write(cmd, t);
+  }
+  EXPECT_EQ(attempted_on(0x080, from).size(), 120u);
 }
 
 TEST_F(CycleTest, SyncsFollowTheirPeriodWhenTheLoopRunsFaster) {

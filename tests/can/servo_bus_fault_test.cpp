@@ -130,6 +130,39 @@ TEST_F(FaultTest, DriveDroppingOutOfOperationIsReported) {
   EXPECT_NE(bus.drive(3).state, State::OperationEnabled);  // not re-enabled on its own
 }
 
+TEST_F(FaultTest, DriveLeavingOperationalIsReported) {
+  // Its heartbeats have said operational; now one says pre-operational (a drive-side NMT
+  // change: its PDOs stop).
+  bus.push(canopen::nmt::heartbeat_frame(2, canopen::nmt::State::PreOperational));
+  const BusReport r = cycle();
+  EXPECT_EQ(r.status, Status::ServoFault);
+  EXPECT_EQ(r.axis, 1);
+  EXPECT_STREQ(master.last_fault_message(),
+               "servo slider 2 (node 2): left operational: its heartbeat says pre-operational");
+}
+
+TEST_F(FaultTest, DriveRestartIsReported) {
+  bus.push(canopen::nmt::heartbeat_frame(6, canopen::nmt::State::BootUp));
+  const BusReport r = cycle();
+  EXPECT_EQ(r.status, Status::ServoFault);
+  EXPECT_EQ(r.axis, 5);
+  EXPECT_TRUE(contains(master.last_fault_message(), "theta4 (node 6): restarted"))
+      << master.last_fault_message();
+}
+
+TEST(ServoBusHeartbeat, BootUpBeforeTheFirstOperationalHeartbeatIsALateCopy) {
+  FakeServoBus bus;
+  ServoBusMaster master(bus);
+  ASSERT_TRUE(master.bring_up(100ms).ok());
+  // A boot-up that waited out bring-up's SDO traffic, drained in the first cycle.
+  bus.push(canopen::nmt::heartbeat_frame(3, canopen::nmt::State::BootUp));
+  ServoBusMaster::Feedback fb[6]{};
+  ServoBusMaster::Command cmd[6]{};
+  EXPECT_EQ(master.read(fb, 1000).status, Status::Ok) << master.last_fault_message();
+  master.write(cmd, 1000);
+  EXPECT_EQ(master.read(fb, 17667).status, Status::Ok) << master.last_fault_message();
+}
+
 TEST_F(FaultTest, FrameStormIsABusOverloadThatCycle) {
   bus.flood(100, 0x7FF);
   const BusReport r = cycle();
@@ -311,6 +344,18 @@ TEST_F(FaultTest, NonFiniteSetpointIsNeverSent) {
   cycle();
   for (const Frame& f : attempted_on(0x201, later)) EXPECT_EQ(rpdo1_of(f).controlword, 0x0002);
   EXPECT_EQ(rpdo1_of(attempted_on(0x201, later).at(0)).target_position, bus.drive(0).position);
+}
+
+TEST_F(FaultTest, UnknownServoModeIsRefused) {
+  cmd[2].mode = static_cast<ServoMode>(7);
+  const usize from = bus.attempted.size();
+  cycle();
+  for (const Frame& f : attempted_on(0x203, from)) EXPECT_EQ(rpdo1_of(f).controlword, 0x0002);
+  const BusReport r = master.read(fb, now_us);
+  EXPECT_EQ(r.status, Status::InvalidArgument);
+  EXPECT_EQ(r.axis, 2);
+  EXPECT_TRUE(contains(master.last_fault_message(), "servo mode 7 is not position"))
+      << master.last_fault_message();
 }
 
 TEST_F(FaultTest, InfiniteVelocityAndEffortAreRefusedToo) {

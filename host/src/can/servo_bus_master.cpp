@@ -4,10 +4,9 @@
 //
 // Every frame drained goes through process(), which keeps the latest feedback of each drive
 // and latches the first fault; read() hands that fault over and clears it. Silence is judged at
-// the syncs: just before write() sends a SYNC it drains the bus and counts, per drive, whether a
-// TPDO1 arrived since the previous SYNC (or read() judges it earlier, when the answers are
-// overdue by three quarters of a period). Messages are formatted into fixed buffers: nothing on
-// this path allocates.
+// the syncs: once the next SYNC is due, the first read() or write() drains the bus and counts, per
+// drive, whether a TPDO1 arrived since the previous SYNC. Messages are formatted into fixed
+// buffers: nothing on this path allocates.
 #include <cmath>
 #include <cstdarg>
 #include <cstdio>
@@ -70,6 +69,7 @@ void ServoBusMaster::arm(u32 now_us) {
   last_sync_us_ = now_us;
   next_sync_us_ = now_us;
   last_write_us_ = now_us;
+  write_interval_us_ = 0;
   window_start_us_ = now_us;
 }
 
@@ -111,10 +111,9 @@ BusReport ServoBusMaster::read(Feedback (&fb)[k_axes], u32 now_us) {
   arm(now_us);
   drain(now_us);
   check_heartbeats(now_us);
-  // The last SYNC's answers are judged here once three quarters of a period have passed (the
-  // usual loop reads a full period after writing), else just before the next SYNC.
-  if (sync_sent_ && now_us - last_sync_us_ >= static_cast<u32>(config_.sync_period.count()) * 3 / 4)
-    account_misses();
+  // The last SYNC's answers are judged once the next is due: here, when the loop reads before
+  // it writes (the fault is then reported a cycle sooner), else by write().
+  if (sync_due(now_us)) account_misses();
   for (u8 axis = 0; axis < k_axes; ++axis) {
     const Drive& d = drives_[axis];
     Feedback& f = fb[axis];
@@ -207,19 +206,25 @@ void ServoBusMaster::write(const Command (&cmd)[k_axes], u32 now_us) {
     d.target_velocity = lx::to_counts<double>(axis, c.velocity);
     d.target_torque = lx::to_torque_per_mille<double>(axis, c.effort);
   }
-  // Due a little early, so that a loop running at the sync rate with some jitter sends every
-  // time: by up to half the time between write() calls, and at most a quarter period. A loop
-  // much faster than the syncs then sends them on time.
-  const u32 interval_us = now_us - last_write_us_;
+  write_interval_us_ = now_us - last_write_us_;
   last_write_us_ = now_us;
-  const u32 quarter_us = static_cast<u32>(config_.sync_period.count() / 4);
-  const i32 early_us =
-      static_cast<i32>(interval_us / 2 < quarter_us ? interval_us / 2 : quarter_us);
-  if (sync_sent_ && static_cast<i32>(now_us - next_sync_us_) < -early_us) return;
+  if (!sync_due(now_us)) return;
   drain(now_us);
   check_heartbeats(now_us);
   account_misses();
   send_cycle(now_us);
+}
+
+bool ServoBusMaster::sync_due(u32 now_us) const {
+  if (!sync_sent_) return true;
+  // Due a little early, so that a loop running at the sync rate with some jitter sends every
+  // time: by up to half the time between write() calls, and at most half a period (the
+  // schedule stays anchored at the first SYNC, so a loop's jitter of up to a quarter period
+  // either way is absorbed). A loop much faster than the syncs then sends them on time.
+  const u32 half_period_us = static_cast<u32>(config_.sync_period.count() / 2);
+  const u32 half_us = write_interval_us_ / 2;
+  const i32 early_us = static_cast<i32>(half_us < half_period_us ? half_us : half_period_us);
+  return static_cast<i32>(now_us - next_sync_us_) >= -early_us;
 }
 
 void ServoBusMaster::account_misses() {

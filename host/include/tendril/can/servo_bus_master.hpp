@@ -166,6 +166,7 @@ class ServoBusMaster {
   void on_tpdo1(u8 axis, const canopen::pdo::Tpdo1& p, u32 now_us);
   void on_tpdo2(u8 axis, const canopen::pdo::Tpdo2& p, u32 now_us);
   void check_heartbeats(u32 now_us);
+  bool sync_due(u32 now_us) const;
   void account_misses();
   void send_cycle(u32 now_us);
   void send_sync(u32 now_us);
@@ -190,7 +191,8 @@ class ServoBusMaster {
   bool started_ = false;        // NMT start sent (heartbeat states are checked)
   u32 last_sync_us_ = 0;        // when the last SYNC went out
   u32 next_sync_us_ = 0;        // when the next one is due
-  u32 last_write_us_ = 0;       // the previous write() (its interval sets the early margin)
+  u32 last_write_us_ = 0;       // the previous write()
+  u32 write_interval_us_ = 0;   // the time between the last two (it sets the early margin)
   bool sync_sent_ = false;      // any SYNC since arming
   bool sync_judged_ = true;     // the last SYNC's missing answers were counted
   // Traffic since the last SYNC: frames received (overload check) and bits sent + received.
