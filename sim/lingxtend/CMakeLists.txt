@@ -2,6 +2,7 @@
 # mobile base (docs/simulation.md, "LingXtend drives").
 add_library(tendril_sim_lingxtend STATIC
   src/drive.cpp
+  src/drive_objects.cpp
   src/mobile_base.cpp
   src/servo_axis.cpp
   src/simulated_bus.cpp

@@ -46,7 +46,7 @@ void SlcanAdapter::with_bus(const std::function<void(SimulatedBus&)>& f) {
 }
 
 SlcanAdapterStats SlcanAdapter::stats() const {
-  std::lock_guard<std::mutex> lock(const_cast<std::mutex&>(mutex_));
+  std::lock_guard<std::mutex> lock(mutex_);
   return stats_;
 }
 

@@ -75,7 +75,7 @@ class SlcanAdapter {
   std::unique_ptr<link::Pty> pty_;
   std::string client_path_;
   can::slcan::LineSplitter splitter_;
-  std::mutex mutex_;  // the bus and everything below
+  mutable std::mutex mutex_;  // the bus and everything below
   std::atomic<bool> stop_{false}, open_{false};
   std::uint32_t bitrate_ = 0;  // the S command's, 0 before one
   bool timestamps_ = false;
