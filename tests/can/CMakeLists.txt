@@ -11,3 +11,9 @@ tendril_add_test(servo_bus_master_test
 tendril_add_test(servo_bus_sim_test
   SOURCES servo_bus_sim_test.cpp
   LIBS tendril::host tendril::sim_lingxtend)
+
+# The master's cyclic path with operator new counted: nothing is allocated (an executable of its
+# own, since it replaces the global operator new).
+tendril_add_test(servo_bus_alloc_test
+  SOURCES servo_bus_alloc_test.cpp
+  LIBS tendril::host)
