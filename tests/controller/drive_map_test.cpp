@@ -81,5 +81,28 @@ TEST(DriveMap, TheDutyForAVoltageGivesThatVoltageBack) {
   EXPECT_EQ(drive_for_voltage(m, 5.0, 1.0, 0.002).duty, drive_for_voltage(k, 5.0, 1.0, 0.002).duty);
 }
 
+// The controller takes the request for the voltage a command applies below full duty: the
+// duty's rounding to the 20 kHz PWM's counts moves that voltage by under 0.03 V.
+TEST(DriveMap, RoundingTheDutyToCountsMovesTheVoltageByUnder30mV) {
+  const DriveMap<double> k = make_drive_map(l298n_fast_decay(24.0, 6.07));
+  const u16 top = control::k_pwm_top_20khz;
+  double worst = 0;
+  for (int a = -400; a <= 400; ++a) {
+    const double volts = a * 0.05;
+    for (int b = -20; b <= 20; ++b) {
+      const double emf = b * 0.5;
+      const DriveCommand<double> c = drive_for_voltage(k, volts, emf, 0.002);
+      if (c.dir == 0 || !(c.duty < 1)) continue;
+      const control::HBridgeCommand cmd = bridge_command(c, top, false);
+      if (cmd.duty == 0) continue;
+      const DriveCommand<double> back = from_bridge_command<double>(cmd, top, false);
+      EXPECT_EQ(back.dir, c.dir);
+      worst = std::max(worst, std::fabs(mean_voltage(k, back.duty, back.dir, emf) - volts));
+    }
+  }
+  EXPECT_LT(worst, 0.03);
+  EXPECT_GT(worst, 0.005);  // the rounding is there to be seen
+}
+
 }  // namespace
 }  // namespace tendril::controller

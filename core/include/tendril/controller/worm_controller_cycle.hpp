@@ -137,10 +137,20 @@ void WormController<T, Hal>::output_stage(const Vec3<T>& v, control::HBridgeComm
     const DriveCommand<T> d =
         drive_for_voltage(drive_, v[i], emf, static_cast<T>(k_zero_current_a));
     cmd[i] = bridge_command(d, bridges_[i].pwm_top, bridges_[i].reversed);
-    // The command as applied (from_bridge_command(): the same direction, the duty rounded to
-    // counts; none at all when it rounded to zero).
-    const T back = static_cast<T>(cmd[i].duty) * bridges_[i].inv_top;
-    applied[i] = mean_voltage(drive_, back, d.dir, emf);  // coasting: the back-EMF
+    // The voltage the command applies. Coasting (no direction, or a duty that rounded to no
+    // count): the back-EMF. Below full duty the map's duty gives back the request exactly
+    // (tests/controller/drive_map_test.cpp) but for its rounding to counts, under 0.03 V at
+    // 800 counts (R di/dD is at most 43 V per unit duty): the request stands for it, which
+    // spares the forward map's division per motor. At full duty the forward map says what
+    // the saturated bridge gives.
+    if (d.dir == 0 || cmd[i].duty == 0) {
+      applied[i] = emf;
+    } else if (d.duty < 1) {
+      applied[i] = v[i];
+    } else {
+      const T back = static_cast<T>(cmd[i].duty) * bridges_[i].inv_top;
+      applied[i] = mean_voltage(drive_, back, d.dir, emf);
+    }
     drive[i] = math::min(math::fabs(v[i]) * drive_.inv_drive_v, static_cast<T>(1));
   }
 }
