@@ -289,6 +289,12 @@ double ServoAxis::friction_step(double v, double net, double mass, double stat, 
     stuck = false;
     if (is_load) draw_coulomb();
   }
+  if (v == 0 && std::fabs(net) <= stat) {
+    // At rest after a reversal, with the force now below breakaway: it sticks.
+    stuck = true;
+    if (is_load) draw_static();
+    return 0.0;
+  }
   const double dir = v != 0 ? sign_of(v) : sign_of(net);
   const double f = net - dir * kinetic;
   const double v_new = (v + h * f / mass) / (1.0 + h * viscous / mass);  // implicit viscous
