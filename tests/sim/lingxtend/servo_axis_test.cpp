@@ -250,6 +250,31 @@ TEST(ServoAxis, TheBrakeHoldsThePitchJointAgainstGravity) {
   EXPECT_NEAR(hold.state().load_position, q0, 2e-3);
 }
 
+// Lifting the 3 kg payload on the pitch joint at constant speed: the current is what gravity,
+// the gear's friction and the motor's, through the 50:1 gear, ask for.
+TEST(ServoAxis, PitchJointLiftsThePayloadOnTheCurrentNewtonSays) {
+  ServoAxis a = enabled_axis(4, DriveMode::Velocity);  // theta3
+  const ServoParams& p = a.params();
+  const double w = 0.2;
+  a.set_setpoint(Setpoint{0, w, 0}, 0);
+  a.run_us(200'000);
+  double current = 0, q = 0;
+  const int n = 200;
+  for (int i = 0; i < n; ++i) {
+    a.run_us(1000);
+    current += a.state().measured_current_a / n;
+    q += a.state().load_position / n;
+  }
+  const double ratio = 1 / p.transmission.load_per_motor_rad;
+  const double effort = p.load.gravity_at_level * std::cos(q) + p.load.coulomb +
+                        p.load.viscous * w +
+                        (p.motor.coulomb_nm + p.motor.viscous_nm_s_rad * w * ratio) * ratio;
+  const double expected = effort / (p.motor.torque_constant_nm_a * ratio);
+  std::printf("theta3 lifting 3 kg at 0.2 rad/s: %.3f A, expected %.3f A\n", current, expected);
+  // The Coulomb level is drawn anew at breakaway (10 % rms of 0.8 N m): a few percent.
+  EXPECT_NEAR(current, expected, 0.06 * expected);
+}
+
 // Quick stop from 1 m/s: the carriage decelerates on the quick-stop ramp, stops in about
 // v^2 / (2 a), then the brake engages and the power stage turns off.
 TEST(ServoAxis, QuickStopRampsDownThenBrakes) {
