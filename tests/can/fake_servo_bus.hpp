@@ -84,6 +84,7 @@ class FakeServoBus : public Bus {
   const std::string& malformed_text() const override { return malformed_text_; }
   const std::string& name() const override { return name_; }
   std::uint32_t bitrate() const override { return bitrate_; }
+  std::uint64_t refused_after_send() const override { return late_refusals; }
 
   // Queues the heartbeats due up to `now_us`.
   void advance_to(u32 now_us);
@@ -104,6 +105,7 @@ class FakeServoBus : public Bus {
   // send() refuses a frame when this returns true; `n` counts every send() call from 0.
   std::function<bool(const Frame& f, usize n)> refuse;
 
+  u64 late_refusals = 0;         // frames "refused after send" (an SLCAN adapter's late BELL)
   std::vector<Frame> attempted;  // every frame given to send()
   std::vector<Frame> sent;       // the ones accepted
   u64 waited_us = 0;             // timeouts receive() counted on an empty queue

@@ -220,6 +220,18 @@ TEST_F(FaultTest, RefusedSendsAreABusOverload) {
   EXPECT_GE(master.stats().sends_refused, 1u);
 }
 
+TEST_F(FaultTest, FramesTheAdapterRefusedLateAreABusOverload) {
+  const u64 before = master.stats().sends_refused;
+  bus.late_refusals = 2;  // two BELLs after frame lines
+  const BusReport r = cycle();
+  EXPECT_EQ(r.status, Status::BusOverload);
+  EXPECT_EQ(r.axis, 6);
+  EXPECT_STREQ(master.last_fault_message(),
+               "fake bus refused 2 frames after accepting them: transmit queue full or bus off");
+  EXPECT_EQ(master.stats().sends_refused - before, 2u);
+  EXPECT_EQ(cycle().status, Status::Ok);  // counted once
+}
+
 TEST_F(FaultTest, MalformedInputIsAMalformedFrameOfTheBus) {
   bus.push_malformed("t12G");
   const BusReport r = cycle();

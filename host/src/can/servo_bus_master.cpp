@@ -44,7 +44,10 @@ const char* nonfinite_text(double v) {
 }  // namespace
 
 ServoBusMaster::ServoBusMaster(Bus& bus, const MasterConfig& config)
-    : bus_(bus), config_(config), config_result_(check_config(config, bus.bitrate(), bus.name())) {}
+    : bus_(bus),
+      config_(config),
+      config_result_(check_config(config, bus.bitrate(), bus.name())),
+      late_refusals_(bus.refused_after_send()) {}
 
 void ServoBusMaster::reset_cyclic_state() {
   for (Drive& d : drives_) d = Drive{};

@@ -4,7 +4,8 @@
 // What counts as a fault: a TPDO, EMCY or heartbeat of one of the six drives that does not
 // decode (MalformedFrame, that drive); input the transport could not make a frame of
 // (MalformedFrame, the bus); more frames since the last SYNC than the layout lets the drives
-// send, or more than two frames no drive of the layout sends (BusOverload); an EMCY, the
+// send, more than two frames no drive of the layout sends, or frames the adapter refused after
+// send() accepted them (BusOverload); an EMCY, the
 // statusword's fault bit or a nonzero error register, each on its rising edge (ServoFault with the
 // EMCY code); a drive leaving operation enabled or NMT operational on its own, or restarting
 // (ServoFault); a heartbeat silent for k_heartbeat_misses periods (ServoTimeout). Frames of other
@@ -57,11 +58,26 @@ bool from_layout(const Frame& f) {
 
 }  // namespace
 
+void ServoBusMaster::check_late_refusals() {
+  const std::uint64_t late = bus_.refused_after_send();
+  if (late <= late_refusals_) return;
+  const std::uint64_t added = late - late_refusals_;
+  late_refusals_ = late;
+  stats_.sends_refused += added;
+  latch(Status::BusOverload, k_axes, 0,
+        "%s refused %llu frame%s after accepting %s: transmit queue full or bus off",
+        bus_.name().c_str(), static_cast<unsigned long long>(added), added == 1 ? "" : "s",
+        added == 1 ? "it" : "them");
+}
+
 void ServoBusMaster::drain(u32 now_us) {
   Frame f{};
   for (u32 n = 0; n < k_max_drain; ++n) {
     const RxStatus rx = bus_.receive(f, Microseconds{0});
-    if (rx == RxStatus::Empty) return;
+    if (rx == RxStatus::Empty) {
+      check_late_refusals();
+      return;
+    }
     if (rx == RxStatus::Malformed) {
       ++stats_.malformed;
       latch(Status::MalformedFrame, k_axes, 0, "%s: received input that is not a CAN frame: %.80s",
@@ -92,6 +108,7 @@ void ServoBusMaster::drain(u32 now_us) {
     }
     process(f, now_us);
   }
+  check_late_refusals();
   if (!window_overload_) {
     window_overload_ = true;
     latch(Status::BusOverload, k_axes, 0,

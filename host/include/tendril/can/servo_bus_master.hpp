@@ -68,7 +68,7 @@ struct DriveIdentity {
 struct MasterStats {
   std::uint64_t frames_sent = 0;
   std::uint64_t frames_received = 0;
-  std::uint64_t sends_refused = 0;  // send() returned false
+  std::uint64_t sends_refused = 0;  // send() returned false, or the adapter refused later
   std::uint64_t malformed = 0;      // RxStatus::Malformed from the transport
   std::uint64_t syncs = 0;          // SYNCs sent (quick stop's included)
   // Bus load of the last complete sync period, frames sent and received, at worst-case bit
@@ -162,6 +162,7 @@ class ServoBusMaster {
   void arm(u32 now_us);
   bool send(const Frame& f);
   void drain(u32 now_us);
+  void check_late_refusals();
   void process(const Frame& f, u32 now_us);
   void on_tpdo1(u8 axis, const canopen::pdo::Tpdo1& p, u32 now_us);
   void on_tpdo2(u8 axis, const canopen::pdo::Tpdo2& p, u32 now_us);
@@ -185,16 +186,17 @@ class ServoBusMaster {
   std::array<DriveIdentity, k_axes> identity_{};
   MasterStats stats_{};
 
-  bool armed_ = false;          // the first cyclic call has set the clocks
-  bool quick_stopped_ = false;  // quick stop holds until enable(true)
-  u32 last_quick_stop_us_ = 0;  // when quick_stop() last sent its frames
-  bool started_ = false;        // NMT start sent (heartbeat states are checked)
-  u32 last_sync_us_ = 0;        // when the last SYNC went out
-  u32 next_sync_us_ = 0;        // when the next one is due
-  u32 last_write_us_ = 0;       // the previous write()
-  u32 write_interval_us_ = 0;   // the time between the last two (it sets the early margin)
-  bool sync_sent_ = false;      // any SYNC since arming
-  bool sync_judged_ = true;     // the last SYNC's missing answers were counted
+  std::uint64_t late_refusals_ = 0;  // Bus::refused_after_send() last seen
+  bool armed_ = false;               // the first cyclic call has set the clocks
+  bool quick_stopped_ = false;       // quick stop holds until enable(true)
+  u32 last_quick_stop_us_ = 0;       // when quick_stop() last sent its frames
+  bool started_ = false;             // NMT start sent (heartbeat states are checked)
+  u32 last_sync_us_ = 0;             // when the last SYNC went out
+  u32 next_sync_us_ = 0;             // when the next one is due
+  u32 last_write_us_ = 0;            // the previous write()
+  u32 write_interval_us_ = 0;        // the time between the last two (it sets the early margin)
+  bool sync_sent_ = false;           // any SYNC since arming
+  bool sync_judged_ = true;          // the last SYNC's missing answers were counted
   // Traffic since the last SYNC: frames received (overload check) and bits sent + received.
   u32 window_frames_ = 0;
   u32 window_foreign_ = 0;  // of them, frames no drive of the layout sends
