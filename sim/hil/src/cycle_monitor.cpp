@@ -154,6 +154,7 @@ void CycleMonitor::clear() {
   enc_latency_.clear();
   for (auto& s : stages_) s.clear();
   function_cycles_.clear();
+  helper_use_.clear();
   isr_ = {};
   longest_gap_ = 0;
   worst_cycle_ = 0;
@@ -236,6 +237,8 @@ void CycleMonitor::on_step(const Step& s) {
       if (busy_) {
         const FunctionKey k = stack_.empty() ? FunctionKey{0, 0} : stack_.back().key;
         function_cycles_[k] += s.cycles;
+        if (!stack_.empty() && stack_.back().top_helper != 0)
+          helper_use_[stack_.back().top_helper].cycles += s.cycles;
       }
     }
     const u16 op = s.opcode;
@@ -259,8 +262,15 @@ void CycleMonitor::on_step(const Step& s) {
       const u32 caller = stack_.empty()                 ? 0u
                          : stack_.back().key.caller != 0 ? stack_.back().key.caller
                                                          : stack_.back().key.function;
-      const FunctionKey key{s.pc_next, is_helper(s.pc_next) ? caller : 0u};
-      stack_.push_back(Frame{ret, stage_of(s.pc_next, here), false, 0, 0, key});
+      const bool helper = is_helper(s.pc_next);
+      const FunctionKey key{s.pc_next, helper ? caller : 0u};
+      u32 top = stack_.empty() ? 0u : stack_.back().top_helper;
+      if (helper && top == 0) {
+        top = s.pc_next;
+        if (busy_) ++helper_use_[top].calls;
+      }
+      if (!helper) top = 0;
+      stack_.push_back(Frame{ret, stage_of(s.pc_next, here), false, 0, 0, key, top});
     }
   }
   if (s.interrupt) {
@@ -320,6 +330,20 @@ std::string CycleMonitor::function_report(std::size_t count, u64 cycles) const {
       out += b + name(v[i].second.function);
     }
     out += "\n";
+  }
+  std::vector<std::pair<u64, u32>> h;
+  for (const auto& [a, u] : helper_use_) h.push_back({u.cycles, a});
+  std::sort(h.begin(), h.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
+  out += "\nlibgcc helpers called from the code (calls and MCU cycles per control cycle, cycles "
+         "per call, their own callees included):\n\n";
+  for (const auto& [c, a] : h) {
+    const HelperUse& u = helper_use_.at(a);
+    char l[160];
+    std::snprintf(l, sizeof l, "%9.1f calls %9.0f cycles %6.0f per call  %s\n",
+                  static_cast<double>(u.calls) / per, static_cast<double>(c) / per,
+                  u.calls ? static_cast<double>(c) / static_cast<double>(u.calls) : 0.0,
+                  name(a).c_str());
+    out += l;
   }
   return out;
 }

@@ -117,7 +117,9 @@ class CycleMonitor : public StepObserver {
   };
   const std::map<FunctionKey, u64>& function_cycles() const { return function_cycles_; }
   // The profile as lines "cycles-per-control-cycle name [<- caller]", largest first, the
-  // first `count` of them, divided by `cycles` control cycles.
+  // first `count` of them, divided by `cycles` control cycles; then each libgcc helper called
+  // from outside the helpers (the float operations): calls and MCU cycles (its own and its
+  // callees') per control cycle, and cycles per call.
   std::string function_report(std::size_t count, u64 cycles) const;
 
   void on_step(const Step& s) override;
@@ -131,6 +133,7 @@ class CycleMonitor : public StepObserver {
     u8 vector;
     u64 entry;
     FunctionKey key{0, 0};  // the function running in this frame (profiling)
+    u32 top_helper = 0;     // the libgcc helper a function called, this frame in it (or 0)
   };
   bool is_helper(u32 function_address);
   Stage stage_of(u32 function_address, Stage inherited);
@@ -145,6 +148,11 @@ class CycleMonitor : public StepObserver {
   std::vector<std::pair<u32, Stage>> stage_cache_;  // function address -> stage (sorted)
   std::map<u32, bool> helper_cache_;                 // function address -> a libgcc helper
   std::map<FunctionKey, u64> function_cycles_;
+  struct HelperUse {
+    u64 calls = 0;   // from outside any helper
+    u64 cycles = 0;  // in it and the helpers it calls
+  };
+  std::map<u32, HelperUse> helper_use_;  // per helper entry address
   std::array<u64, k_stage_count> period_stage_{};
   std::array<std::vector<u64>, k_stage_count> stages_;
   std::array<IsrStats, MegaBoard::k_vector_count> isr_{};
