@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "master_fixture.hpp"
+#include "tendril/canopen/nmt.hpp"
 
 namespace tendril::can::test {
 namespace {
@@ -139,6 +140,17 @@ TEST_F(BringUpTest, MissingDrivesAreListedByNodeAndName) {
   EXPECT_GE(bus.waited_us, 99000u);
   EXPECT_LE(bus.waited_us, 101000u);
   for (u8 axis = 0; axis < 6; ++axis) EXPECT_TRUE(bus.drive(axis).sdo.empty());
+}
+
+TEST_F(BringUpTest, BootUpsFromBeforeTheResetDoNotCount) {
+  // Node 3 booted earlier and died since: its old boot-up still waits in the adapter.
+  bus.push(canopen::nmt::heartbeat_frame(3, canopen::nmt::State::BootUp));
+  bus.drive(2).silent = true;
+  const MasterResult r = master.bring_up(100ms);
+  EXPECT_EQ(r.status, Status::ServoTimeout);
+  EXPECT_EQ(r.axis, 2);
+  EXPECT_TRUE(contains(r.message, "no boot-up message")) << r.message;
+  EXPECT_TRUE(contains(r.message, "node 3 (theta1)")) << r.message;
 }
 
 TEST_F(BringUpTest, SdoAbortNamesDriveObjectAndMeaning) {

@@ -169,7 +169,11 @@ MasterResult ServoBusMaster::bring_up(Microseconds timeout) {
     return false;
   };
 
-  // 1. Every drive to a known start: communication reset, then its boot-up message.
+  // 1. Every drive to a known start: communication reset, then its boot-up message. What the
+  // adapter still holds from before (an earlier session's PDOs, boot-ups of drives just powered
+  // on) is dropped first, so that only boot-ups after the reset count.
+  for (usize n = 0; n < 4096 && bus_.receive(f, Microseconds{0}) != RxStatus::Empty; ++n) {
+  }
   if (!send(canopen::nmt::command_frame(canopen::nmt::Command::ResetCommunication,
                                         canopen::nmt::k_all_nodes))) {
     return {Status::BusOverload, k_axes,
