@@ -1,6 +1,7 @@
-// The host's servo-bus master on the simulated bus, end to end: bring-up of the six virtual
-// drives, enabling, a move followed at the carriage, and the master's reports of the drives'
-// faults (an injected over-temperature, a silent drive), each ending with the axes stopped.
+// The host's servo-bus master on the simulated bus, seen from the plant's side (the master's own
+// tests are tests/can/servo_bus_sim_test.cpp): a move ends where it was sent at the carriage
+// itself, not only at the encoder; a drive fault with the controller's quick stop ends with
+// every axis at rest and the faulted one braked.
 #include <gtest/gtest.h>
 
 #include <chrono>
@@ -71,7 +72,7 @@ TEST(MasterOnSimulatedBus, BringsUpEnablesAndMovesASlider) {
   EXPECT_EQ(rig.bus.stats().tx_dropped, 0u);
 }
 
-TEST(MasterOnSimulatedBus, ReportsAnInjectedDriveFault) {
+TEST(MasterOnSimulatedBus, DriveFaultEndsWithEveryAxisAtRest) {
   Rig rig;
   rig.start();
   rig.bus.raise_drive_fault(4, canopen::emcy::k_drive_overtemp);  // theta3
@@ -87,17 +88,6 @@ TEST(MasterOnSimulatedBus, ReportsAnInjectedDriveFault) {
     EXPECT_EQ(rig.bus.drive(a).servo().state().load_velocity, 0.0) << int(a);
   }
   EXPECT_TRUE(rig.bus.drive(4).servo().state().brake_engaged);
-}
-
-TEST(MasterOnSimulatedBus, ReportsASilentDrive) {
-  Rig rig;
-  rig.start();
-  rig.bus.silence_node(2, true);  // slider 2
-  controller::BusReport r{Status::Ok, 6, 0};
-  for (int i = 0; i < 20 && r.status == Status::Ok; ++i) r = rig.cycle();
-  EXPECT_EQ(r.status, Status::ServoTimeout);
-  EXPECT_EQ(r.axis, 1);
-  std::printf("master: %s\n", rig.master.last_fault_message());
 }
 
 }  // namespace
