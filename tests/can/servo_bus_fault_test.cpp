@@ -93,6 +93,22 @@ TEST_F(FaultTest, EmcyIsAServoFaultWithItsCode) {
   EXPECT_STREQ(master.last_fault_message(),
                "servo slider 1 (node 1): EMCY 0x2310 continuous over-current (error register "
                "0x03)");
+  // The fault bit in the TPDOs that follow is the same fault: not reported again.
+  for (int i = 0; i < 3; ++i) EXPECT_EQ(cycle().status, Status::Ok) << master.last_fault_message();
+  EXPECT_TRUE(fb[0].fault);
+  EXPECT_EQ(fb[0].error_code, 0x2310);
+}
+
+TEST_F(FaultTest, EmcyAfterAReportedFaultBitIsReportedOnceWithItsCode) {
+  bus.raise_fault(4, 0);
+  cycle();
+  ASSERT_EQ(cycle().status, Status::ServoFault);  // the fault bit, no code yet
+  bus.send_emcy(4, 0x4310, 0x09);
+  const BusReport r = cycle();
+  EXPECT_EQ(r.status, Status::ServoFault);
+  EXPECT_EQ(r.error_code, 0x4310);
+  bus.send_emcy(4, 0x4310, 0x09);  // repeated by the drive
+  EXPECT_EQ(cycle().status, Status::Ok);
 }
 
 TEST_F(FaultTest, EmcyAfterTheFaultBitFillsInTheCode) {

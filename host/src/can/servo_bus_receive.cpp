@@ -165,9 +165,14 @@ void ServoBusMaster::process(const Frame& f, u32 now_us) {
         return;
       }
       d.emcy_code = m.error_code;
+      // One report per fault: an EMCY that follows the fault bit's report fills in its code
+      // (while it is still pending) or is reported once with it; the fault bit that follows an
+      // EMCY is not reported again.
+      if (d.fault_active && d.reported_code == m.error_code) return;
+      d.fault_active = true;
+      d.reported_code = m.error_code;
       if (pending_.status == Status::ServoFault && pending_.axis == axis &&
           pending_.error_code == 0) {
-        // The statusword's fault came first: the EMCY tells what it is.
         pending_.error_code = m.error_code;
         const usize used = std::strlen(pending_message_.data());
         std::snprintf(pending_message_.data() + used, pending_message_.size() - used,
@@ -227,6 +232,7 @@ void ServoBusMaster::on_tpdo1(u8 axis, const pdo::Tpdo1& p, u32 now_us) {
   const cia::State state = cia::decode_state(p.statusword);
   const bool fault = cia::has_fault(p.statusword) || d.tpdo2.error_register != 0;
   if (fault && !d.fault_active) {
+    d.reported_code = d.emcy_code;
     if (d.emcy_code != 0) {
       latch(Status::ServoFault, axis, d.emcy_code, "fault (statusword 0x%04X, %s); EMCY 0x%04X %s",
             static_cast<unsigned>(p.statusword), cia::state_name(state),
@@ -259,6 +265,7 @@ void ServoBusMaster::on_tpdo2(u8 axis, const pdo::Tpdo2& p, u32 now_us) {
   note_latency(now_us);
   const bool fault = cia::has_fault(d.tpdo1.statusword) || p.error_register != 0;
   if (fault && !d.fault_active) {
+    d.reported_code = d.emcy_code;
     latch(Status::ServoFault, axis, d.emcy_code, "error register 0x%02X%s%s",
           static_cast<unsigned>(p.error_register), d.emcy_code != 0 ? "; last EMCY " : "",
           d.emcy_code != 0 ? canopen::emcy::code_text(d.emcy_code) : "");

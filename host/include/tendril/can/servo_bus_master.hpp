@@ -140,7 +140,8 @@ class ServoBusMaster {
     canopen::pdo::Tpdo1 tpdo1{};
     canopen::pdo::Tpdo2 tpdo2{};
     u16 emcy_code = 0;          // last EMCY error code, 0 after an error reset
-    bool fault_active = false;  // fault bit or error register seen (reported once)
+    bool fault_active = false;  // fault bit, error register or EMCY seen (reported once)
+    u16 reported_code = 0;      // the EMCY code the report of this fault carried
     // Heartbeat.
     u32 heartbeat_us = 0;  // when the last one was drained
     bool heartbeat_lost = false;
