@@ -78,6 +78,20 @@ TEST_F(CycleTest, FaultThatDoesNotClearIsReportedAndTheDriveLeftOff) {
   EXPECT_EQ(cws.back(), 0x0000);
 }
 
+TEST_F(CycleTest, EnableRepeatedEveryCycleStillGivesUpOnAPersistingFault) {
+  bring_up();
+  bus.drive(0).state = State::Fault;
+  bus.drive(0).fault_persists = true;
+  for (int i = 0; i < 30; ++i) {
+    master.enable(true, now_us);
+    cycle();
+  }
+  int resets = 0;
+  for (u16 cw : folded(bus.drive(0).controlwords)) resets += cw == 0x0080;
+  EXPECT_EQ(resets, 3);
+  EXPECT_EQ(bus.drive(1).state, State::OperationEnabled);
+}
+
 TEST_F(CycleTest, DriveThatFaultsWhileEnabledIsNotResetBehindTheController) {
   bring_up();
   ASSERT_GT(enable_all(), 0);
@@ -87,7 +101,11 @@ TEST_F(CycleTest, DriveThatFaultsWhileEnabledIsNotResetBehindTheController) {
   for (int i = 0; i < 10; ++i) cycle();
   EXPECT_EQ(bus.drive(2).state, State::Fault);
   for (u16 cw : bus.drive(2).controlwords) EXPECT_NE(cw, 0x0080);
-  // A new enable(true) is what resets it.
+  // Asking again changes nothing; a new request (off, then on) is what resets it.
+  master.enable(true, now_us);
+  for (int i = 0; i < 5; ++i) cycle();
+  EXPECT_EQ(bus.drive(2).state, State::Fault);
+  master.enable(false, now_us);
   EXPECT_GT(enable_all(), 0);
   EXPECT_EQ(bus.drive(2).state, State::OperationEnabled);
 }

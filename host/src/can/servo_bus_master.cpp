@@ -53,6 +53,7 @@ void ServoBusMaster::reset_cyclic_state() {
   for (Drive& d : drives_) d = Drive{};
   armed_ = false;
   quick_stopped_ = false;
+  enable_requested_ = false;
   started_ = false;
   sync_sent_ = false;
   sync_judged_ = true;
@@ -139,7 +140,13 @@ BusReport ServoBusMaster::read(Feedback (&fb)[k_axes], u32 now_us) {
 
 void ServoBusMaster::enable(bool on, u32 now_us) {
   arm(now_us);
+  // Only a new request acts: enable(true) after enable(false), after a quick stop, or the
+  // first. A caller repeating enable(true) every cycle neither restarts the fault resets nor
+  // re-enables a drive that dropped out on its own.
+  const bool fresh = on != enable_requested_ || (on && quick_stopped_);
+  enable_requested_ = on;
   if (on) quick_stopped_ = false;
+  if (!fresh) return;
   for (Drive& d : drives_) {
     d.want_on = on;
     d.reached_enabled = false;

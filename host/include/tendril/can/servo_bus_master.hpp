@@ -110,7 +110,9 @@ class ServoBusMaster {
 
   // ServoHal. enable(true) walks each drive to "operation enabled" (fault reset first if it is
   // in fault), one CiA 402 step per sync, driven by its statusword; enable(false) takes each
-  // to "switched on". The controlwords go out with write()'s next sync.
+  // to "switched on". The controlwords go out with write()'s next sync. Only a new request
+  // acts (enable(true) after enable(false), after quick_stop(), or the first): repeating it
+  // changes nothing, and a drive that faulted or dropped out stays off until then.
   void enable(bool on, u32 now_us);
   // Stores this cycle's setpoints; when a sync is due, sends them (RPDO1 + RPDO2 to every
   // drive) and the SYNC. A non-finite value or an unknown mode: nothing is sent, every drive
@@ -190,6 +192,7 @@ class ServoBusMaster {
   std::uint64_t late_refusals_ = 0;  // Bus::refused_after_send() last seen
   bool armed_ = false;               // the first cyclic call has set the clocks
   bool quick_stopped_ = false;       // quick stop holds until enable(true)
+  bool enable_requested_ = false;    // the last enable() asked for on
   u32 last_quick_stop_us_ = 0;       // when quick_stop() last sent its frames
   bool started_ = false;             // NMT start sent (heartbeat states are checked)
   u32 last_sync_us_ = 0;             // when the last SYNC went out
