@@ -27,13 +27,12 @@ using CycleTest = MasterTest;
 TEST_F(CycleTest, EnableWalksEveryDriveToOperationEnabled) {
   bring_up();
   const int cycles = enable_all();
-  // The first sync knows no statusword yet (disable voltage), then shutdown, switch on,
-  // enable operation, and the TPDO that says so: 5 cycles.
-  EXPECT_EQ(cycles, 5);
+  // From the statusword bring-up read (switch on disabled): shutdown, switch on, enable
+  // operation, and the TPDO that says so: 4 cycles.
+  EXPECT_EQ(cycles, 4);
   for (u8 axis = 0; axis < 6; ++axis) {
     EXPECT_EQ(bus.drive(axis).state, State::OperationEnabled);
-    EXPECT_EQ(folded(bus.drive(axis).controlwords),
-              (std::vector<u16>{0x0000, 0x0006, 0x0007, 0x000F}))
+    EXPECT_EQ(folded(bus.drive(axis).controlwords), (std::vector<u16>{0x0006, 0x0007, 0x000F}))
         << "axis " << int(axis);
     EXPECT_TRUE(fb[axis].present);
     EXPECT_FALSE(fb[axis].fault);
@@ -41,8 +40,8 @@ TEST_F(CycleTest, EnableWalksEveryDriveToOperationEnabled) {
 }
 
 TEST_F(CycleTest, EnableResetsAFaultFirstWithARisingEdge) {
-  bring_up();
   bus.drive(1).state = State::Fault;
+  bring_up();
   master.enable(true, now_us);
   // The fault is reported once, when the first TPDO1 shows it; the reset then clears it.
   EXPECT_EQ(cycle().status, Status::Ok);
@@ -56,9 +55,9 @@ TEST_F(CycleTest, EnableResetsAFaultFirstWithARisingEdge) {
 }
 
 TEST_F(CycleTest, FaultThatDoesNotClearIsReportedAndTheDriveLeftOff) {
-  bring_up();
   bus.drive(4).state = State::Fault;
   bus.drive(4).fault_persists = true;
+  bring_up();
   master.enable(true, now_us);
   int n = 0;
   BusReport r = until_fault(20, n);
@@ -79,9 +78,9 @@ TEST_F(CycleTest, FaultThatDoesNotClearIsReportedAndTheDriveLeftOff) {
 }
 
 TEST_F(CycleTest, EnableRepeatedEveryCycleStillGivesUpOnAPersistingFault) {
-  bring_up();
   bus.drive(0).state = State::Fault;
   bus.drive(0).fault_persists = true;
+  bring_up();
   for (int i = 0; i < 30; ++i) {
     master.enable(true, now_us);
     cycle();
@@ -187,12 +186,12 @@ TEST_F(CycleTest, DrivesHoldTheirPositionUntilEnabled) {
     velocities.push_back(rpdo2_of(attempted_on(0x304, from).at(0)).target_velocity);
   }
   EXPECT_EQ(velocities[0], 0);
-  EXPECT_EQ(velocities[3], 0);
-  EXPECT_NE(velocities[4], 0);
-  // Until the drive reports operation enabled (the TPDO of the fourth sync) the target is the
+  EXPECT_EQ(velocities[2], 0);
+  EXPECT_NE(velocities[3], 0);
+  // Until the drive reports operation enabled (the TPDO of the third sync) the target is the
   // position bring-up read, with no velocity; then the setpoint.
   const i32 setpoint = static_cast<i32>(std::lround(0.5 * 131072.0 * 50.0 / (2.0 * M_PI)));
-  EXPECT_EQ(targets, (std::vector<i32>{1234567, 1234567, 1234567, 1234567, setpoint, setpoint}));
+  EXPECT_EQ(targets, (std::vector<i32>{1234567, 1234567, 1234567, setpoint, setpoint, setpoint}));
   EXPECT_EQ(bus.drive(3).last_target_velocity,
             static_cast<i32>(std::lround(0.2 * 131072.0 * 50.0 / (2.0 * M_PI))));
 }

@@ -285,6 +285,7 @@ MasterResult ServoBusMaster::bring_up(Microseconds timeout) {
         } else {
           if (s.upload && s.index == canopen::od::k_statusword) {
             drives_[axis].tpdo1.statusword = static_cast<u16>(r.value);
+            drives_[axis].state_known = true;
           } else if (s.upload && s.index == canopen::od::k_position_actual) {
             drives_[axis].tpdo1.position_actual = static_cast<i32>(r.value);
           } else if (s.upload) {

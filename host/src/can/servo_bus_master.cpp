@@ -156,8 +156,10 @@ void ServoBusMaster::enable(bool on, u32 now_us) {
 
 u16 ServoBusMaster::next_controlword(Drive& d) {
   if (quick_stopped_) return cia::controlword(cia::Command::QuickStop);
-  const cia::State state =
-      d.seen_tpdo1 && !d.pdo_lost ? cia::decode_state(d.tpdo1.statusword) : cia::State::Unknown;
+  // Its state from the last TPDO1, or from bring-up's read before the first one.
+  const cia::State state = (d.seen_tpdo1 || d.state_known) && !d.pdo_lost
+                               ? cia::decode_state(d.tpdo1.statusword)
+                               : cia::State::Unknown;
   if (state != cia::State::Fault) d.fault_syncs = 0;
   if (!d.want_on) return cia::controlword(cia::next_toward_switched_on(state));
   if (state == cia::State::Fault) {

@@ -136,6 +136,7 @@ class ServoBusMaster {
   struct Drive {
     // Feedback, drive units.
     bool seen_tpdo1 = false;        // a TPDO1 ever arrived (its position is known)
+    bool state_known = false;       // bring-up read its statusword and position by SDO
     bool tpdo1_since_sync = false;  // one arrived since the last SYNC sent
     u8 misses = 0;                  // consecutive syncs without a TPDO1
     bool pdo_lost = false;          // declared silent (ServoTimeout reported)
