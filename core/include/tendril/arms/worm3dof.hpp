@@ -129,7 +129,7 @@ template <typename T>
 inline LimitViolation<T> enforce_limits(const Model<T>& m, Joints<T>& q) {
   const T tol = limit_tolerance<T>();
   for (usize i = 0; i < 4; ++i) {
-    const Range<T> r = joint_range(m, i);
+    const Range<T> r = i < 3 ? m.joint_rad[i] : theta4_range(m);  // joint_range(m, i)
     if (q[i] >= r.min && q[i] <= r.max) continue;  // inside: nothing to clamp
     if (!(q[i] >= r.min - tol && q[i] <= r.max + tol)) {
       return LimitViolation<T>{true, static_cast<u8>(i + 1), q[i], r.min, r.max};

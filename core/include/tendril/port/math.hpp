@@ -8,6 +8,8 @@
 // nowhere else.
 #pragma once
 
+#include "tendril/port/types.hpp"
+
 namespace tendril {
 namespace math {
 
@@ -50,7 +52,14 @@ inline double atan2(double y, double x) { return __builtin_atan2(y, x); }
 inline double fabs(double x) { return __builtin_fabs(x); }
 inline double cbrt(double x) { return __builtin_cbrt(x); }
 
-inline bool isfinite(float x) { return __builtin_isfinite(x); }
+// A float is finite unless its exponent bits are all ones (infinity, NaN). Tested on the bits:
+// on the AVR the builtin costs two soft-float comparisons (some 90 MCU cycles).
+static_assert(sizeof(float) == 4, "IEEE-754 single precision");
+inline bool isfinite(float x) {
+  u32 bits;
+  __builtin_memcpy(&bits, &x, sizeof bits);
+  return (bits & 0x7F800000u) != 0x7F800000u;
+}
 inline bool isfinite(double x) { return __builtin_isfinite(x); }
 
 template <typename T>
