@@ -28,8 +28,10 @@ TEST_F(CycleTest, EnableWalksEveryDriveToOperationEnabled) {
   bring_up();
   const int cycles = enable_all();
   // From the statusword bring-up read (switch on disabled): shutdown, switch on, enable
-  // operation, and the TPDO that says so: 4 cycles.
-  EXPECT_EQ(cycles, 4);
+  // operation. A controlword sent after the SYNC of cycle c acts at the SYNC of cycle c + 1 and
+  // is read in cycle c + 2, so each step is sent twice: 6 cycles, and the read that sees
+  // operation enabled.
+  EXPECT_EQ(cycles, 7);
   for (u8 axis = 0; axis < 6; ++axis) {
     EXPECT_EQ(bus.drive(axis).state, State::OperationEnabled);
     EXPECT_EQ(folded(bus.drive(axis).controlwords), (std::vector<u16>{0x0006, 0x0007, 0x000F}))
@@ -49,6 +51,10 @@ TEST_F(CycleTest, EnableResetsAFaultFirstWithARisingEdge) {
   EXPECT_EQ(first.status, Status::ServoFault);
   EXPECT_EQ(first.axis, 1);
   EXPECT_GT(enable_all(), 0);
+  // One sync with bit 7 clear, two with it set (until the TPDO shows the result), then on.
+  EXPECT_EQ(bus.drive(1).controlwords.at(0), 0x0000);
+  EXPECT_EQ(bus.drive(1).controlwords.at(1), 0x0080);
+  EXPECT_EQ(bus.drive(1).controlwords.at(2), 0x0080);
   EXPECT_EQ(folded(bus.drive(1).controlwords),
             (std::vector<u16>{0x0000, 0x0080, 0x0006, 0x0007, 0x000F}));
   EXPECT_EQ(bus.drive(1).state, State::OperationEnabled);
@@ -145,10 +151,11 @@ TEST_F(CycleTest, SetpointsAreConvertedToDriveUnits) {
   EXPECT_EQ(rpdo1_of(attempted_on(0x205, from).at(0)).mode, 10);
   EXPECT_EQ(rpdo2_of(attempted_on(0x305, from).at(0)).target_torque, 100);
   EXPECT_EQ(rpdo2_of(attempted_on(0x302, from).at(0)).target_torque, -250);
-  // Every cycle: RPDO1 and RPDO2 to each drive, then SYNC last.
+  // Every cycle: SYNC first, then RPDO1 and RPDO2 to each drive (applied at the next SYNC).
   EXPECT_EQ(bus.attempted.size() - from, 13u);
-  EXPECT_EQ(bus.attempted.back().id, 0x080u);
-  EXPECT_EQ(bus.attempted.back().dlc, 0);
+  EXPECT_EQ(bus.attempted.at(from).id, 0x080u);
+  EXPECT_EQ(bus.attempted.at(from).dlc, 0);
+  EXPECT_EQ(bus.attempted.back().id, 0x306u);
 }
 
 TEST_F(CycleTest, FeedbackIsConvertedToSi) {
@@ -179,19 +186,20 @@ TEST_F(CycleTest, DrivesHoldTheirPositionUntilEnabled) {
   master.enable(true, now_us);
   std::vector<i32> velocities;
   std::vector<i32> targets;
-  for (int i = 0; i < 6; ++i) {
+  for (int i = 0; i < 9; ++i) {
     const usize from = bus.attempted.size();
     cycle();
     targets.push_back(rpdo1_of(attempted_on(0x204, from).at(0)).target_position);
     velocities.push_back(rpdo2_of(attempted_on(0x304, from).at(0)).target_velocity);
   }
-  EXPECT_EQ(velocities[0], 0);
-  EXPECT_EQ(velocities[2], 0);
-  EXPECT_NE(velocities[3], 0);
-  // Until the drive reports operation enabled (the TPDO of the third sync) the target is the
-  // position bring-up read, with no velocity; then the setpoint.
+  // Until the drive reports operation enabled (read in cycle 7, see the enable test) the target
+  // is the position bring-up read, with no velocity; then the setpoint.
   const i32 setpoint = static_cast<i32>(std::lround(0.5 * 131072.0 * 50.0 / (2.0 * M_PI)));
-  EXPECT_EQ(targets, (std::vector<i32>{1234567, 1234567, 1234567, setpoint, setpoint, setpoint}));
+  const i32 held = 1234567;
+  EXPECT_EQ(targets,
+            (std::vector<i32>{held, held, held, held, held, held, setpoint, setpoint, setpoint}));
+  EXPECT_EQ(velocities[5], 0);
+  EXPECT_NE(velocities[6], 0);
   EXPECT_EQ(bus.drive(3).last_target_velocity,
             static_cast<i32>(std::lround(0.2 * 131072.0 * 50.0 / (2.0 * M_PI))));
 }
@@ -209,8 +217,9 @@ TEST_F(CycleTest, RandomSetpointsComeBackWithinHalfACount) {
     for (int i = 0; i < 6; ++i) {
       cmd[i] = {ServoMode::Position, i < 2 ? slider(rng) : joint(rng), rate(rng), 0.0};
     }
-    ASSERT_EQ(cycle().status, Status::Ok) << master.last_fault_message();  // the SYNC
-    ASSERT_EQ(cycle().status, Status::Ok) << master.last_fault_message();  // its TPDOs read
+    // Sent after this cycle's SYNC, applied at the next one, whose TPDOs the third reads.
+    for (int c = 0; c < 3; ++c)
+      ASSERT_EQ(cycle().status, Status::Ok) << master.last_fault_message();
     for (int i = 0; i < 6; ++i) {
       const double count = i < 2 ? count_m : count_rad;
       ASSERT_NEAR(fb[i].position, cmd[i].position, 0.5 * count * (1 + 1e-9)) << "axis " << i;

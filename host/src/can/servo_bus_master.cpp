@@ -34,8 +34,9 @@ using detail::axis_name;
 
 namespace {
 
-// Fault-reset attempts (controlword 0x0000 then 0x0080, one sync each) per enable(true).
+// Fault-reset attempts (controlword 0x0000 for a sync, then 0x0080 for two) per enable(true).
 constexpr u8 k_fault_reset_attempts = 3;
+constexpr u8 k_syncs_per_reset = 3;
 
 const char* nonfinite_text(double v) {
   return std::isnan(v) ? "NaN" : v > 0 ? "+inf" : "-inf";
@@ -163,8 +164,10 @@ u16 ServoBusMaster::next_controlword(Drive& d) {
   if (state != cia::State::Fault) d.fault_syncs = 0;
   if (!d.want_on) return cia::controlword(cia::next_toward_switched_on(state));
   if (state == cia::State::Fault) {
-    // A rising edge of bit 7: one sync with the bit clear, one with it set; a few tries.
-    if (d.fault_syncs >= 2 * k_fault_reset_attempts) {
+    // A rising edge of bit 7: one sync with the bit clear, then two with it set, since a
+    // controlword sent after SYNC n acts at SYNC n + 1 and shows in the TPDO read before
+    // SYNC n + 2; a few tries.
+    if (d.fault_syncs >= k_syncs_per_reset * k_fault_reset_attempts) {
       d.want_on = false;
       const u8 axis = static_cast<u8>(&d - drives_.data());
       latch(Status::ServoFault, axis, d.emcy_code,
@@ -174,7 +177,7 @@ u16 ServoBusMaster::next_controlword(Drive& d) {
             canopen::emcy::code_text(d.emcy_code));
       return cia::controlword(cia::Command::DisableVoltage);
     }
-    const bool set = (d.fault_syncs % 2) == 1;
+    const bool set = (d.fault_syncs % k_syncs_per_reset) != 0;
     ++d.fault_syncs;
     return set ? cia::controlword(cia::Command::FaultReset)
                : cia::controlword(cia::Command::DisableVoltage);
@@ -276,6 +279,25 @@ void ServoBusMaster::send_cycle(u32 now_us) {
   close_window(now_us);
   u32 refused = 0;
   u32 first_refused_id = 0;
+  // SYNC first, then the RPDOs, which the drives apply at the next SYNC (CiA 301's synchronous
+  // window). Sent the other way round, an adapter that arbitrates its queue by identifier would
+  // put the SYNC (0x080) ahead of all but the first RPDO, and one drive would act a period
+  // before the others.
+  const Frame sync = canopen::nmt::sync_frame();
+  if (!send(sync) && refused++ == 0) first_refused_id = sync.id;
+  ++stats_.syncs;
+  ++window_syncs_;
+  const u32 period_us = static_cast<u32>(config_.sync_period.count());
+  next_sync_us_ += period_us;
+  if (!sync_sent_ || static_cast<i32>(now_us - next_sync_us_) >= static_cast<i32>(period_us)) {
+    // The first SYNC, or the loop paused and fell behind: the schedule starts from this one.
+    next_sync_us_ = now_us + period_us;
+  }
+  sync_sent_ = true;
+  sync_judged_ = false;
+  last_sync_us_ = now_us;
+  for (Drive& d : drives_) d.tpdo1_since_sync = false;
+
   for (u8 axis = 0; axis < k_axes; ++axis) {
     Drive& d = drives_[axis];
     const u16 cw = next_controlword(d);
@@ -293,20 +315,6 @@ void ServoBusMaster::send_cycle(u32 now_us) {
     if (!send(f1) && refused++ == 0) first_refused_id = f1.id;
     if (!send(f2) && refused++ == 0) first_refused_id = f2.id;
   }
-  const Frame sync = canopen::nmt::sync_frame();
-  if (!send(sync) && refused++ == 0) first_refused_id = sync.id;
-  ++stats_.syncs;
-  ++window_syncs_;
-  const u32 period_us = static_cast<u32>(config_.sync_period.count());
-  next_sync_us_ += period_us;
-  if (!sync_sent_ || static_cast<i32>(now_us - next_sync_us_) >= static_cast<i32>(period_us)) {
-    // The first SYNC, or the loop paused and fell behind: the schedule starts from this one.
-    next_sync_us_ = now_us + period_us;
-  }
-  sync_sent_ = true;
-  sync_judged_ = false;
-  last_sync_us_ = now_us;
-  for (Drive& d : drives_) d.tpdo1_since_sync = false;
   if (refused > 0) {
     latch(Status::BusOverload, k_axes, 0,
           "%s refused %u of %u frames of sync %llu (first 0x%03X): transmit queue full or bus "

@@ -11,12 +11,12 @@
 // bring_up() configures the drives to the layout of lingxtend_bus.hpp with the SDO writes of
 // lingxtend_setup.hpp (all six in parallel, each answer checked); it waits on the bus with
 // receive() only, so it runs the same on a real bus (wall time) and on the simulated one
-// (simulated time). The cyclic members never block: write() sends RPDO1 + RPDO2 to every drive,
-// then SYNC, once per sync period (the controller may call it faster: the latest setpoint goes
-// out at the next due sync); read() drains what has arrived and returns the first fault since
-// the previous read(), with last_fault_message() naming the drive, the limit and the value.
-// No allocation and no exceptions on the cyclic path; a BusError from the transport (adapter
-// gone) propagates. docs/servo_bus.md, "The master", is the user's reference.
+// (simulated time). The cyclic members never block: write() sends SYNC, then RPDO1 + RPDO2 to
+// every drive (applied at the next SYNC), once per sync period (the controller may call it
+// faster: the latest setpoint goes out at the next due sync); read() drains what has arrived and
+// returns the first fault since the previous read(), with last_fault_message() naming the drive,
+// the limit and the value. No allocation and no exceptions on the cyclic path; a BusError from the
+// transport (adapter gone) propagates. docs/servo_bus.md, "The master", is the user's reference.
 #pragma once
 
 #include <array>
@@ -114,9 +114,10 @@ class ServoBusMaster {
   // acts (enable(true) after enable(false), after quick_stop(), or the first): repeating it
   // changes nothing, and a drive that faulted or dropped out stays off until then.
   void enable(bool on, u32 now_us);
-  // Stores this cycle's setpoints; when a sync is due, sends them (RPDO1 + RPDO2 to every
-  // drive) and the SYNC. A non-finite value or an unknown mode: nothing is sent, every drive
-  // is quick-stopped and read() reports InvalidArgument naming the axis.
+  // Stores this cycle's setpoints; when a sync is due, sends the SYNC and then them (RPDO1 +
+  // RPDO2 to every drive), which the drives apply at the next SYNC. A non-finite value or an
+  // unknown mode: nothing is sent, every drive is quick-stopped and read() reports InvalidArgument
+  // naming the axis.
   void write(const Command (&cmd)[k_axes], u32 now_us);
   // Drains the bus, fills `fb`, and returns the first fault since the previous call.
   controller::BusReport read(Feedback (&fb)[k_axes], u32 now_us);
