@@ -166,6 +166,24 @@ TEST_F(FaultTest, DriveRestartIsReported) {
       << master.last_fault_message();
 }
 
+TEST(ServoBusOverload, FramesQueuedBeforeTheFirstCallAreNoStorm) {
+  FakeServoBus bus;
+  ServoBusMaster master(bus);
+  ASSERT_TRUE(master.bring_up(100ms).ok());
+  // Two seconds pass before the controller's first cycle: 40 heartbeats from each drive wait.
+  for (int i = 0; i < 40; ++i)
+    for (u8 node = 1; node <= 6; ++node)
+      bus.push(canopen::nmt::heartbeat_frame(node, canopen::nmt::State::Operational));
+  ServoBusMaster::Feedback fb[6]{};
+  ServoBusMaster::Command cmd[6]{};
+  EXPECT_EQ(master.read(fb, 2000000).status, Status::Ok) << master.last_fault_message();
+  master.write(cmd, 2000000);
+  // From the first SYNC on, a storm counts again.
+  for (int i = 0; i < 60; ++i)
+    bus.push(canopen::nmt::heartbeat_frame(1, canopen::nmt::State::Operational));
+  EXPECT_EQ(master.read(fb, 2016667).status, Status::BusOverload);
+}
+
 TEST(ServoBusHeartbeat, BootUpBeforeTheFirstOperationalHeartbeatIsALateCopy) {
   FakeServoBus bus;
   ServoBusMaster master(bus);

@@ -76,6 +76,11 @@ void ServoBusMaster::arm(u32 now_us) {
   last_write_us_ = now_us;
   write_interval_us_ = 0;
   window_start_us_ = now_us;
+  // What queued up between bring-up and this first call (heartbeats, for as long as the
+  // program took) has no time base to be judged by: the frame count starts at the first SYNC.
+  window_frames_ = 0;
+  window_foreign_ = 0;
+  window_overload_ = true;
 }
 
 bool ServoBusMaster::send(const Frame& f) {
