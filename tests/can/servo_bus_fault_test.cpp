@@ -392,6 +392,16 @@ TEST_F(FaultTest, NonFiniteSetpointIsNeverSent) {
   EXPECT_EQ(rpdo1_of(attempted_on(0x201, later).at(0)).target_position, bus.drive(0).position);
 }
 
+TEST_F(FaultTest, NonFiniteSetpointIsTheFaultReportedEvenWhenTheQuickStopIsRefused) {
+  bus.refuse = [](const Frame&, usize) { return true; };
+  cmd[1].effort = std::numeric_limits<double>::quiet_NaN();
+  now_us += period_us();
+  master.write(cmd, now_us);
+  const BusReport r = master.read(fb, now_us);
+  EXPECT_EQ(r.status, Status::InvalidArgument);
+  EXPECT_EQ(r.axis, 1);
+}
+
 TEST_F(FaultTest, UnknownServoModeIsRefused) {
   cmd[2].mode = static_cast<ServoMode>(7);
   const usize from = bus.attempted.size();

@@ -110,7 +110,7 @@ void ServoBusMaster::latch(Status s, u8 axis, u16 code, const char* fmt, ...) {
   va_end(args);
 }
 
-// ---- Receiving -------------------------------------------------------------------------------
+// ---- Reading (the frames themselves are decoded in servo_bus_receive.cpp) --------------------
 BusReport ServoBusMaster::read(Feedback (&fb)[k_axes], u32 now_us) {
   if (!config_result_.ok()) {
     for (Feedback& f : fb) f = Feedback{};
@@ -204,7 +204,8 @@ void ServoBusMaster::write(const Command (&cmd)[k_axes], u32 now_us) {
                                                       : c.effort;
     const u8 mode = static_cast<u8>(c.mode);
     if (bad == nullptr && mode <= static_cast<u8>(controller::ServoMode::Torque)) continue;
-    quick_stop(now_us);
+    // The refusal is the fault to report (latched before the quick stop, whose own refused
+    // frames would otherwise be the first).
     if (bad != nullptr) {
       latch(Status::InvalidArgument, axis, 0,
             "%s setpoint is %s: refused, nothing sent; every drive quick-stopped", bad,
@@ -215,6 +216,7 @@ void ServoBusMaster::write(const Command (&cmd)[k_axes], u32 now_us) {
             "sent; every drive quick-stopped",
             static_cast<unsigned>(mode));
     }
+    quick_stop(now_us);
     return;
   }
   for (u8 axis = 0; axis < k_axes; ++axis) {
