@@ -331,6 +331,7 @@ MasterResult ServoBusMaster::bring_up(Microseconds timeout) {
             format("%s refused the NMT start command", bus_.name().c_str())};
   }
   started_ = true;
+  late_refusals_ = bus_.refused_after_send();  // bring-up's own would have failed a transfer
   const usize writes = channels[0].steps.size();
   return {Status::Ok, k_axes,
           format("%u drives configured on %s (%u SDO transfers each, %.1f ms) and started; %s",
