@@ -22,6 +22,11 @@ add_library(tendril_core INTERFACE)
 target_include_directories(tendril_core INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/core/include)
 add_library(tendril::core ALIAS tendril_core)
 
+# Before any add_test: the numbered examples and the firmware register tests of their own.
+if(TENDRIL_BUILD_TESTS)
+  enable_testing()
+endif()
+
 add_subdirectory(host)
 add_subdirectory(firmware)
 add_subdirectory(sim)
@@ -29,7 +34,6 @@ add_subdirectory(apps)
 add_subdirectory(examples)
 
 if(TENDRIL_BUILD_TESTS)
-  enable_testing()
   add_subdirectory(tests)
 endif()
 if(TENDRIL_BUILD_BENCH)

@@ -6,8 +6,12 @@
 // drives start with it. docs/servo_bus.md is the user's reference.
 //
 // Cycle (one per sync period; the paper's arm control loop ran at 60 Hz):
-//   master:  RPDO1 + RPDO2 to each drive, then SYNC (COB-ID 0x080)
-//   drives:  apply the received targets on SYNC, answer with TPDO1 + TPDO2 (transmission type 1)
+//   master:  SYNC (COB-ID 0x080), then RPDO1 + RPDO2 to each drive
+//   drives:  answer each SYNC with TPDO1 + TPDO2 (transmission type 1) and apply the targets
+//            received since the last SYNC at the next one: every drive one sync period behind
+//            the master, all six together. (RPDOs first, then SYNC, would not do this: an
+//            adapter that sends its queue lowest identifier first puts SYNC 0x080 ahead of
+//            all but node 1's RPDO1.)
 // These 25 frames take 2.47 ms of a 1 Mbit/s bus, 3.00 ms at worst with stuff bits
 // (bit_time.hpp), so the bus cannot exchange them at 1 kHz: it runs at a sync period that keeps
 // it under 70 % load, 5 ms (200 Hz). The controller loop may run faster (1 kHz) and send the
