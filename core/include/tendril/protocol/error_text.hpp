@@ -39,11 +39,12 @@ namespace protocol {
 // Decimals of every measured quantity in a message or a report (mm, deg, V, ...).
 constexpr u8 k_value_decimals = 2;
 
-// What a reply's message may draw on besides the Detail.
-template <typename T>
+// What a reply's message may draw on besides the Detail. V is the grammar's verb type (Verb
+// for the worm arm); verb_word(V) and is_set_verb(V) name and classify it.
+template <typename T, typename V = Verb>
 struct ErrorContext {
   bool has_request;  // the failure answers a parsed request (not an alarm event)
-  Verb verb;         // its command
+  V verb;            // its command
   const char* name;  // get/set: the parameter's name ("" otherwise)
   bool has_param;    // set: `param` holds the parameter's unit and range
   ParamInfo<T> param;
@@ -99,9 +100,14 @@ void put_axis(LineBuffer<C>& b, i8 index) {
   }
 }
 
+// Whether a worm-arm verb is `set` (the LingXtend grammar overloads this for its verbs).
+inline bool is_set_verb(Verb v) {
+  return v == Verb::Set;
+}
+
 // The request's command word, or "request" when the failure answers none.
-template <typename T, usize C>
-void put_command(LineBuffer<C>& b, const ErrorContext<T>& c) {
+template <typename T, usize C, typename V>
+void put_command(LineBuffer<C>& b, const ErrorContext<T, V>& c) {
   if (c.has_request) {
     b.put(verb_word(c.verb));
   } else {
@@ -119,12 +125,13 @@ void put_value_limit(LineBuffer<C>& b, const Detail<T>& d, const FlashChars<N>& 
 }
 
 // Appends the message for status s with detail d (see the table at the top of this file).
-template <typename T, usize C>
-void put_detail_message(LineBuffer<C>& b, Status s, const Detail<T>& d, const ErrorContext<T>& c) {
+template <typename T, usize C, typename V>
+void put_detail_message(LineBuffer<C>& b, Status s, const Detail<T>& d,
+                        const ErrorContext<T, V>& c) {
   const Texts& x = texts();
   switch (s) {
     case Status::InvalidArgument:
-      if (c.has_request && c.verb == Verb::Set) {
+      if (c.has_request && is_set_verb(c.verb)) {
         b.put(c.name);
         b.put(' ');
         put_number(b, c.value);

@@ -62,8 +62,8 @@ void put_error_head(LineBuffer<C>& b, Status s) {
 }
 
 // error CODE NAME: MESSAGE for a controller reply (or a session-level refusal).
-template <typename T, usize C>
-void format_error(LineBuffer<C>& b, Status s, const Detail<T>& d, const ErrorContext<T>& c) {
+template <typename T, usize C, typename V>
+void format_error(LineBuffer<C>& b, Status s, const Detail<T>& d, const ErrorContext<T, V>& c) {
   put_error_head(b, s);
   put_detail_message(b, s, d, c);
 }

@@ -1,7 +1,11 @@
 // The line protocol end to end: received bytes in, the controller called, lines out.
 //
-// Session<T, Device, Sink> owns the line reader and one outgoing line buffer; it holds
-// references to the controller (Device) and to where lines go (Sink). Per received byte:
+// Session<T, Device, Sink, Grammar> owns the line reader and one outgoing line buffer; it holds
+// references to the controller (Device) and to where lines go (Sink). Grammar is the arm's
+// command language, chosen at compile time: its verbs, their arguments and parser, `help`, and
+// the error and event lines (WormGrammar below, the default; the LingXtend arm's is in
+// lingxtend_grammar.hpp). The line reader, checksums, numbers and the line formats are shared.
+// Per received byte:
 //   - a real-time byte acts at once: '?' sends a status line, the others go to
 //     device.realtime(b, now_us);
 //   - a completed line is checked (checksum.hpp), parsed (parser.hpp) and executed, and gets
@@ -14,9 +18,9 @@
 // `event` lines (at most k_max_events_per_tick per call, so that a tick stays short).
 //
 // Device is the controller, a type with exactly these members:
-//   protocol::Reply<T> handle(const protocol::Request<T>& r, u32 now_us);
+//   protocol::Reply<T> handle(const Grammar::Request& r, u32 now_us);
 //   void realtime(protocol::Realtime b, u32 now_us);
-//   protocol::StatusReport<T> status() const;
+//   Grammar::Report status() const;                // StatusReport<T> for the worm arm
 //   bool poll_event(protocol::Event<T>& e);        // true (and e filled) while events are pending
 //   usize param_count() const;
 //   protocol::ParamInfo<T> param(usize i) const;   // i < param_count()
@@ -51,7 +55,55 @@ constexpr usize k_max_events_per_tick = 8;
 // time arithmetic valid.
 constexpr u32 k_max_report_period_us = 0x7fffffffu;
 
-template <typename T, typename Device, typename Sink>
+// The worm arm's grammar (parser.hpp, commands.hpp): what a Grammar provides.
+//   Request, Parsed, Report             the request, the parser's result, the status report
+//   help, info, params, get, set, status, report   the verbs the session answers itself
+//   parse(text, n)                      one line (without checksum) to a Parsed
+//   format_parse_error(b, parsed)       the error line of a line that did not parse
+//   help_lines, format_help(b, i)       the lines of `help`
+//   format_event(b, e, arm, version)    an `event` line
+//   format_error(b, status, detail, context)   the `error` line of a refused request
+//   format_status(b, report)            a `status` line (the Device's status() type)
+template <typename T>
+struct WormGrammar {
+  using Request = protocol::Request<T>;
+  using Parsed = ParseResult<T>;
+  using Report = StatusReport<T>;
+  static constexpr Verb help = Verb::Help;
+  static constexpr Verb info = Verb::Info;
+  static constexpr Verb params = Verb::Params;
+  static constexpr Verb get = Verb::Get;
+  static constexpr Verb set = Verb::Set;
+  static constexpr Verb status = Verb::Status;
+  static constexpr Verb report = Verb::Report;
+  static constexpr usize help_lines = k_help_lines;
+
+  static Parsed parse(const char* text, usize n) { return parse_request<T>(text, n); }
+  template <usize C>
+  static void format_parse_error(LineBuffer<C>& b, const Parsed& r) {
+    protocol::format_parse_error(b, r);
+  }
+  template <usize C>
+  static void format_help(LineBuffer<C>& b, usize i) {
+    protocol::format_help(b, i);
+  }
+  template <usize C>
+  static void format_event(LineBuffer<C>& b, const Event<T>& e, const char* arm,
+                           const char* version) {
+    protocol::format_event(b, e, arm, version);
+  }
+  template <usize C>
+  static void format_error(LineBuffer<C>& b, Status s, const Detail<T>& d,
+                           const ErrorContext<T>& c) {
+    protocol::format_error(b, s, d, c);
+  }
+  template <usize C>
+  static void format_status(LineBuffer<C>& b, const StatusReport<T>& r) {
+    protocol::format_status(b, r);
+  }
+};
+
+template <typename T, typename Device, typename Sink, typename Grammar = WormGrammar<T>>
 class Session {
  public:
   Session(Device& device, Sink& sink) : device_(device), sink_(sink) {}
@@ -88,7 +140,7 @@ class Session {
   void tick(u32 now_us) {
     Event<T> e{};
     for (usize k = 0; k < k_max_events_per_tick && device_.poll_event(e); ++k) {
-      format_event(out_, e, device_.arm_name(), device_.version());
+      Grammar::format_event(out_, e, device_.arm_name(), device_.version());
       send();
     }
     if (report_period_us_ != 0 && static_cast<i32>(now_us - next_report_us_) >= 0) {
@@ -117,30 +169,32 @@ class Session {
       send();
       return;
     }
-    const ParseResult<T> pr = parse_request<T>(text, ck.text_len);
+    const typename Grammar::Parsed pr = Grammar::parse(text, ck.text_len);
     if (pr.status != Status::Ok) {
-      format_parse_error(out_, pr);
+      Grammar::format_parse_error(out_, pr);
       send();
       return;
     }
     execute(pr.request, now_us);
   }
 
-  void execute(const Request<T>& r, u32 now_us) {
+  using Request = typename Grammar::Request;
+
+  void execute(const Request& r, u32 now_us) {
     switch (r.verb) {
-      case Verb::Help:
-        for (usize i = 0; i < k_help_lines; ++i) {
-          format_help(out_, i);
+      case Grammar::help:
+        for (usize i = 0; i < Grammar::help_lines; ++i) {
+          Grammar::format_help(out_, i);
           send();
         }
         return send_ok();
-      case Verb::Info:
+      case Grammar::info:
         for (usize i = 0; i < k_info_lines; ++i) {
           format_info(out_, i, device_.arm_name(), device_.version(), device_.loop_hz());
           send();
         }
         return send_ok();
-      case Verb::Params: {
+      case Grammar::params: {
         const usize n = device_.param_count();
         for (usize i = 0; i < n; ++i) {
           format_param(out_, device_.param(i));
@@ -148,7 +202,7 @@ class Session {
         }
         return send_ok();
       }
-      case Verb::Get: {
+      case Grammar::get: {
         ParamInfo<T> p{};
         if (!device_.find_param(r.name, p)) {
           return send_error(Status::UnknownParameter, Detail<T>{0, 0, 0}, r, false, p);
@@ -157,17 +211,17 @@ class Session {
         send();
         return send_ok();
       }
-      case Verb::Status:
+      case Grammar::status:
         send_status();
         return send_ok();
-      case Verb::Report:
+      case Grammar::report:
         set_report_rate(r.arg[0], now_us);
         return send_ok();
       default: {
         const Reply<T> reply = device_.handle(r, now_us);
         if (reply.status == Status::Ok) return send_ok();
         ParamInfo<T> p{};
-        const bool has_param = r.verb == Verb::Set && device_.find_param(r.name, p);
+        const bool has_param = r.verb == Grammar::set && device_.find_param(r.name, p);
         return send_error(reply.status, reply.detail, r, has_param, p);
       }
     }
@@ -189,10 +243,10 @@ class Session {
     next_report_us_ = now_us;  // the first report at the next tick
   }
 
-  void send_error(Status s, const Detail<T>& d, const Request<T>& r, bool has_param,
+  void send_error(Status s, const Detail<T>& d, const Request& r, bool has_param,
                   const ParamInfo<T>& p) {
-    const StatusReport<T> st = device_.status();
-    ErrorContext<T> c{};
+    const auto st = device_.status();
+    ErrorContext<T, decltype(r.verb)> c{};
     c.has_request = true;
     c.verb = r.verb;
     c.name = r.name;
@@ -201,7 +255,7 @@ class Session {
     c.value = r.arg[0];
     c.state = st.state;
     c.latched = st.fault;
-    format_error(out_, s, d, c);
+    Grammar::format_error(out_, s, d, c);
     send();
   }
 
@@ -211,7 +265,7 @@ class Session {
   }
 
   void send_status() {
-    format_status(out_, device_.status());
+    Grammar::format_status(out_, device_.status());
     send();
   }
 
