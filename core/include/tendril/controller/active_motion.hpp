@@ -14,6 +14,7 @@
 #include "tendril/arms/worm3dof_drive.hpp"
 #include "tendril/arms/worm3dof_model.hpp"
 #include "tendril/arms/worm3dof_trajectory.hpp"
+#include "tendril/controller/feed_scale.hpp"
 #include "tendril/controller/monitors.hpp"
 #include "tendril/controller/stored_paths.hpp"
 #include "tendril/math/vec.hpp"
@@ -245,52 +246,6 @@ inline Fault<T> check_entry(const worm3dof::Model<T>& m, const worm3dof::Model<T
   }
   return make_fault(Status::InvalidArgument, 0, static_cast<T>(0), static_cast<T>(0));
 }
-
-// The speed scale s: quintic ramps (zero slope and curvature at both ends) between values.
-template <typename T>
-class FeedScale {
- public:
-  void set(T s) {
-    s_ = s;
-    from_ = s;
-    to_ = s;
-    t_ = 0;
-    dur_ = 0;
-  }
-
-  // Ramps from the present value to `target` over `duration_s`.
-  void ramp_to(T target, T duration_s) {
-    from_ = s_;
-    to_ = target;
-    t_ = 0;
-    dur_ = duration_s;
-    if (!(duration_s > 0)) set(target);
-  }
-
-  // Advances by dt_s; returns s.
-  T update(T dt_s) {
-    if (t_ < dur_) {
-      t_ += dt_s;
-      const T u = math::min(t_ / dur_, static_cast<T>(1));
-      const T w =
-          u * u * u * (static_cast<T>(10) + u * (static_cast<T>(-15) + u * static_cast<T>(6)));
-      s_ = from_ + (to_ - from_) * w;
-      if (!(t_ < dur_)) s_ = to_;
-    }
-    return s_;
-  }
-
-  T value() const { return s_; }
-  T target() const { return to_; }
-  bool ramping() const { return t_ < dur_; }
-
- private:
-  T s_ = 1;
-  T from_ = 1;
-  T to_ = 1;
-  T t_ = 0;
-  T dur_ = 0;
-};
 
 // The ramp time that changes the speed scale by |ds| at nominal axis rates `axis_rate`
 // (rad/s) and endpoint speed `path_speed` (m/s) while the ramp's own contribution to the

@@ -16,6 +16,7 @@
 #include "tendril/arms/worm3dof.hpp"
 #include "tendril/arms/worm3dof_drive.hpp"
 #include "tendril/arms/worm3dof_model.hpp"
+#include "tendril/controller/fault.hpp"
 #include "tendril/math/vec.hpp"
 #include "tendril/port/math.hpp"
 #include "tendril/port/types.hpp"
@@ -24,24 +25,6 @@
 
 namespace tendril {
 namespace controller {
-
-template <typename T>
-struct Fault {
-  Status status;  // Ok: nothing to report
-  protocol::Detail<T> detail;
-
-  bool raised() const { return status != Status::Ok; }
-};
-
-template <typename T>
-constexpr Fault<T> no_fault() {
-  return Fault<T>{Status::Ok, protocol::Detail<T>{0, 0, 0}};
-}
-
-template <typename T>
-constexpr Fault<T> make_fault(Status s, i8 index, T value, T limit) {
-  return Fault<T>{s, protocol::Detail<T>{index, value, limit}};
-}
 
 // SoftLimit: the first joint (theta1..theta4) measured further than `margin_rad` outside the
 // soft ranges of `soft` (theta4's follows from theta2's and theta3's). Detail: the joint,
