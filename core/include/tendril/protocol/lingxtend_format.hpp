@@ -1,0 +1,279 @@
+// The text of the LingXtend lines that differ from the worm arm's: error messages that name
+// the slider or joint, status reports of six inputs, events, parse errors and `help`.
+//
+//   error CODE NAME: MESSAGE       e.g. 510 soft_limit: slider 2 at 1030.00 mm beyond its
+//                                  limit 1016.00 mm; 601 servo_fault: theta3 servo reports a
+//                                  fault, error code 0x2310
+//   status state=... cal=0|1 q=S1,S2,T1,T2,T3,T4 p=X,Y,Z tq=... tp=... fault=... hold=0|1
+//          base=X,Y,YAW t=...
+// Every other code (the request's context: 100 on set, 404, 405, 406, 500; 501, 515, ...) is
+// written by the shared messages of error_text.hpp. The Detail each code carries is listed in
+// docs/protocol.md ("LingXtend"); the axis numbers in lingxtend_commands.hpp.
+#pragma once
+
+#include "tendril/port/types.hpp"
+#include "tendril/protocol/error_text.hpp"
+#include "tendril/protocol/format.hpp"
+#include "tendril/protocol/lingxtend_commands.hpp"
+#include "tendril/protocol/lingxtend_parser.hpp"
+#include "tendril/protocol/messages.hpp"
+#include "tendril/protocol/text.hpp"
+#include "tendril/protocol/texts.hpp"
+#include "tendril/status.hpp"
+
+namespace tendril {
+namespace protocol {
+namespace lx {
+
+template <typename T, usize C>
+void put_axis_value(LineBuffer<C>& b, i8 axis, T v) {
+  const LxTexts& x = lx_texts();
+  put_quantity(b, v, axis_in_mm(axis) ? x.unit_mm : x.unit_deg);
+}
+
+// "slider 2 at 1030.00 mm beyond its limit 1016.00 mm"
+template <typename T, usize C>
+void put_limit(LineBuffer<C>& b, const Detail<T>& d) {
+  const LxTexts& x = lx_texts();
+  b.put(axis_name(d.index));
+  b.put(x.at);
+  put_axis_value(b, d.index, d.value);
+  b.put(d.value < d.limit ? x.below_limit : x.beyond_limit);
+  put_axis_value(b, d.index, d.limit);
+}
+
+template <usize C>
+void put_hex4(LineBuffer<C>& b, u16 v) {
+  b.put_hex2(static_cast<u8>(v >> 8));
+  b.put_hex2(static_cast<u8>(v & 0xff));
+}
+
+// The message of a LingXtend reply or alarm; false when the shared messages write it.
+template <typename T, usize C>
+bool put_lx_message(LineBuffer<C>& b, Status s, const Detail<T>& d, bool has_request) {
+  const LxTexts& x = lx_texts();
+  const Texts& w = texts();
+  const bool servo = d.index >= 1 && d.index <= 6;
+  switch (s) {
+    case Status::JointLimit:
+    case Status::SoftLimit:
+      put_limit(b, d);
+      return true;
+    case Status::OutOfReach:
+      b.put(x.needs);
+      put_quantity(b, d.value, x.unit_mm);
+      b.put(x.reaches);
+      put_quantity(b, d.limit, x.unit_mm);
+      return true;
+    case Status::FollowingError:
+      b.put(axis_name(d.index));
+      b.put(x.lags);
+      put_axis_value(b, d.index, d.value);
+      b.put(x.comma_limit);
+      put_axis_value(b, d.index, d.limit);
+      return true;
+    case Status::Infeasible: {
+      const i8 axis = static_cast<i8>(d.index > 10 ? d.index - 10 : d.index);
+      if (axis == 9 || axis == 10) {  // ducking: the arm's top; a motion's drift
+        b.put(axis_name(axis));
+        b.put(axis == 9 ? x.at : x.drifts);
+        put_quantity(b, d.value, x.unit_mm);
+        b.put(axis == 9 ? x.top_above : x.comma_limit);
+        put_quantity(b, d.limit, x.unit_mm);
+        return true;
+      }
+      if (axis <= 0 || axis > 6 || (d.value == 0 && d.limit == 0)) {
+        b.put(axis > 0 ? axis_name(axis) : w.endpoint);
+        b.put(x.cannot_meet);
+        return true;
+      }
+      b.put(axis_name(axis));
+      b.put(x.needs);
+      put_axis_value(b, axis, d.value);
+      b.put(d.index > 10 ? x.per_s2 : x.per_s);
+      b.put(x.allowed);
+      put_axis_value(b, axis, d.limit);
+      b.put(d.index > 10 ? x.per_s2 : x.per_s);
+      return true;
+    }
+    case Status::EncoderImplausible:
+      b.put(axis_name(d.index));
+      b.put(x.not_finite);
+      return true;
+    case Status::ServoTimeout:
+    case Status::ServoFault:
+    case Status::BusOverload:
+    case Status::MalformedFrame:
+      if (has_request) b.put(x.clear_refused);
+      if (servo) {
+        b.put(axis_name(d.index));
+      } else {
+        b.put(x.bus);
+      }
+      b.put(s == Status::ServoTimeout   ? x.servo_silent
+            : s == Status::ServoFault   ? x.servo_fault
+            : s == Status::BusOverload  ? x.storm
+                                        : x.bad_frame);
+      if (s == Status::ServoFault) {
+        b.put(x.error_code);
+        put_hex4(b, static_cast<u16>(d.value));
+      }
+      return true;
+    default:
+      return false;
+  }
+}
+
+// error CODE NAME: MESSAGE for a LingXtend reply.
+template <typename T, usize C>
+void format_error(LineBuffer<C>& b, Status s, const Detail<T>& d, const ErrorContext<T, Verb>& c) {
+  put_error_head(b, s);
+  if (!put_lx_message(b, s, d, c.has_request)) put_detail_message(b, s, d, c);
+}
+
+template <typename T, usize C, usize N>
+void put_values(LineBuffer<C>& b, const Tiny& key, const T (&v)[N]) {
+  put_key(b, key);
+  for (usize i = 0; i < N; ++i) {
+    if (i > 0) b.put(',');
+    b.put_fixed(v[i], k_value_decimals);
+  }
+}
+
+template <typename T, usize C>
+void format_status(LineBuffer<C>& b, const StatusReport<T>& s) {
+  const Texts& x = texts();
+  b.clear();
+  b.put(x.status);
+  put_key(b, x.key_state);
+  b.put(state_word(s.state));
+  put_flag(b, x.key_cal, s.calibrated);
+  put_values(b, x.key_q, s.joints);
+  put_values(b, x.key_p, s.position_mm);
+  put_values(b, x.key_tq, s.target_joints);
+  put_values(b, x.key_tp, s.target_mm);
+  put_key(b, x.key_fault);
+  if (s.fault == Status::Ok) {
+    b.put(x.none);
+  } else {
+    b.put(status_name(s.fault));
+  }
+  put_flag(b, x.key_hold, s.holding_pose);
+  b.put(" base=");
+  for (usize i = 0; i < 3; ++i) {
+    if (i > 0) b.put(',');
+    b.put_fixed(s.base[i], k_value_decimals);
+  }
+  b.put(x.key_t);
+  b.put_fixed(s.time_s, k_time_decimals);
+}
+
+// event motion_complete | event alarm CODE NAME: MESSAGE | event boot ARM VERSION [...]
+template <typename T, usize C>
+void format_event(LineBuffer<C>& b, const Event<T>& e, const char* arm, const char* version) {
+  const Texts& x = texts();
+  b.clear();
+  b.put(x.event);
+  ErrorContext<T, Verb> none{};
+  switch (e.kind) {
+    case EventKind::MotionComplete:
+      b.put(x.motion_complete);
+      if (e.status != Status::Ok) {  // ended early: why
+        b.put(' ');
+        put_code_head(b, e.status);
+        if (!put_lx_message(b, e.status, e.detail, false))
+          put_detail_message(b, e.status, e.detail, none);
+      }
+      return;
+    case EventKind::AlarmRaised:
+      b.put(x.alarm);
+      put_code_head(b, e.status);
+      if (!put_lx_message(b, e.status, e.detail, false))
+        put_detail_message(b, e.status, e.detail, none);
+      return;
+    case EventKind::Boot:
+      b.put(x.boot);
+      b.put_word(arm);
+      b.put(' ');
+      b.put_word(version);
+      return;
+  }
+  b.put(x.unknown);
+}
+
+// error ... for a line that did not parse.
+template <typename T, usize C>
+void format_parse_error(LineBuffer<C>& b, const ParseResult<T>& r) {
+  const Texts& x = texts();
+  const ParseError& e = r.error;
+  put_error_head(b, r.status);
+  switch (e.problem) {
+    case ParseProblem::NoCommand:
+      b.put(x.no_command);
+      return;
+    case ParseProblem::UnknownVerb:
+      put_quoted(b, e.token, e.token_len);
+      b.put(x.is_not_a_command);
+      return;
+    case ParseProblem::ArgCount: {
+      const usize v = static_cast<usize>(e.verb);
+      const bool one = flash_char(e.expected.p) == '1' && flash_char(e.expected.p + 1) == '\0';
+      b.put(command_word(v));
+      b.put(x.takes);
+      b.put(e.expected);
+      b.put(one ? x.argument_comma : x.arguments_comma);
+      b.put_uint(e.given);
+      b.put(x.given_open);
+      b.put(command_word(v));
+      if (!is_empty(command_args(v))) {
+        b.put(' ');
+        b.put(command_args(v));
+      }
+      b.put(')');
+      return;
+    }
+    case ParseProblem::NotANumber:
+    case ParseProblem::NotInDomain:
+    case ParseProblem::BadName:
+      b.put(verb_word(e.verb));
+      b.put(' ');
+      b.put(e.what);
+      b.put(':');
+      b.put(' ');
+      put_quoted(b, e.token, e.token_len);
+      if (e.problem == ParseProblem::NotANumber) {
+        b.put(x.is_not_a_number);
+      } else if (e.problem == ParseProblem::BadName) {
+        b.put(x.is_not_a_parameter);
+      } else {
+        b.put(x.is_not);
+        b.put(e.expected);
+      }
+      return;
+    case ParseProblem::None:
+      break;
+  }
+  b.put(x.not_understood);
+}
+
+// Lines `help` sends: one per command, then one per real-time byte.
+constexpr usize k_help_lines = k_command_count + k_realtime_help_count;
+
+template <usize C>
+void format_help(LineBuffer<C>& b, usize i) {
+  const CommandSpec& c = i < k_command_count ? command_spec(i) : realtime_help(i - k_command_count);
+  b.clear();
+  b.put(texts().help);
+  b.put(FlashText{c.word});
+  if (!is_empty(FlashText{c.args})) {
+    b.put(' ');
+    b.put(FlashText{c.args});
+  }
+  b.put(':');
+  b.put(' ');
+  b.put(FlashText{c.text});
+}
+
+}  // namespace lx
+}  // namespace protocol
+}  // namespace tendril
