@@ -39,7 +39,7 @@ struct FakeServos {
 
   // Injected faults.
   BusReport next_report{Status::Ok, k_servo_axes, 0};  // returned once by the next read()
-  bool fault_bit[k_servo_axes] = {};                  // stays until cleared by the test
+  bool fault_bit[k_servo_axes] = {};                   // stays until cleared by the test
   u16 fault_code[k_servo_axes] = {};
   bool nan_position[k_servo_axes] = {};
   bool stuck[k_servo_axes] = {};  // the drive does not move, whatever it is told

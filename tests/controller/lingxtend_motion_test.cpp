@@ -105,10 +105,12 @@ TEST(LxTracking, Linear10AgainstTheContinuousSCurveFromAToB) {
   for (const char* hz : {"60", "1000"}) {
     const Tracking lin = track_ab("linear10", hz);
     const Tracking sc = track_ab("scurve", hz);
-    std::printf("A->B at %s Hz: linear10 rms %.3f mm max %.3f mm in %.2f s; scurve rms %.3f mm "
-                "max %.3f mm in %.2f s\n",
-                hz, lin.rms_mm, lin.max_mm, lin.time_s, sc.rms_mm, sc.max_mm, sc.time_s);
-    ::testing::Test::RecordProperty(std::string("linear10_rms_mm_") + hz, std::to_string(lin.rms_mm));
+    std::printf(
+        "A->B at %s Hz: linear10 rms %.3f mm max %.3f mm in %.2f s; scurve rms %.3f mm "
+        "max %.3f mm in %.2f s\n",
+        hz, lin.rms_mm, lin.max_mm, lin.time_s, sc.rms_mm, sc.max_mm, sc.time_s);
+    ::testing::Test::RecordProperty(std::string("linear10_rms_mm_") + hz,
+                                    std::to_string(lin.rms_mm));
     ::testing::Test::RecordProperty(std::string("scurve_rms_mm_") + hz, std::to_string(sc.rms_mm));
     EXPECT_LT(lin.end_mm, 0.5) << hz;
     EXPECT_LT(sc.end_mm, 0.5) << hz;
@@ -129,9 +131,8 @@ TYPED_TEST(LxMotion, RotateKeepsTheToolTipFixed) {
   ASSERT_EQ(r.reply("rotate 30"), "ok");
   EXPECT_EQ(r.c.motion_kind(), lx::MotionKind::Rotate);
   double worst = 0;
-  ASSERT_TRUE(r.run_until_idle(20, 1.5, [&] {
-    worst = std::fmax(worst, dist_mm(r.tip(), p0[0], p0[1], p0[2]));
-  }));
+  ASSERT_TRUE(r.run_until_idle(
+      20, 1.5, [&] { worst = std::fmax(worst, dist_mm(r.tip(), p0[0], p0[1], p0[2])); }));
   std::printf("rotate 30 deg: the tip strays at most %.3f mm\n", worst);
   EXPECT_LT(worst, 2.0);
   EXPECT_LT(dist_mm(r.tip(), p0[0], p0[1], p0[2]), 0.5);
@@ -156,8 +157,8 @@ TYPED_TEST(LxMotion, DuckPassesUnderTheBar) {
     const lingxtend::Linkage<T> l = lingxtend::linkage(r.c.model(), r.plant()[0], r.plant()[1]);
     lowest_apex = std::fmin(lowest_apex, l.apex_m[2]);
   }));
-  std::printf("duck: highest point over the bar's extent %.1f mm, underside %.1f mm\n",
-              top * 1000, under * 1000);
+  std::printf("duck: highest point over the bar's extent %.1f mm, underside %.1f mm\n", top * 1000,
+              under * 1000);
   EXPECT_LT(top, under);
   EXPECT_LT(lowest_apex, 0.33 + 1e-3);
   EXPECT_LT(dist_mm(r.tip(), 1.0, 0.2, 0.3), 0.5);
@@ -195,8 +196,10 @@ TYPED_TEST(LxMotion, HoldKeepsTheWorldPoseWhileTheBaseMoves) {
     ASSERT_EQ(r.reply(line), "ok");
     ASSERT_EQ(r.c.state(), State::Holding) << k;
   }
-  std::printf("hold: the tool strays at most %.3f mm in the world while the base sets off at "
-              "100 mm/s and 2.9 deg/s, %.3f mm after the first second\n", worst, steady);
+  std::printf(
+      "hold: the tool strays at most %.3f mm in the world while the base sets off at "
+      "100 mm/s and 2.9 deg/s, %.3f mm after the first second\n",
+      worst, steady);
   // The base starts at full speed: the sliders' loop catches up within a second (the segmented
   // PID's integral), then holds the tool within a fraction of a millimetre.
   EXPECT_LT(worst, 5.0);

@@ -26,9 +26,17 @@ protocol::Session<float, Ctl, Sink, protocol::lx::Grammar<float>> g_session(g_ct
 
 int main() {
   g_ctl.begin(g_now);
-  const char* lines[] = {"calibrate\n", "joints 300 800 0 90 0 0\n", "move 400 200 380 linear10\n",
-                         "rotate 20\n", "duck 900 200 300 350 700 800\n", "hold\n",
-                         "base 10 0 1\n", "stop\n", "clear\n", "status\n", "params\n"};
+  const char* lines[] = {"calibrate\n",
+                         "joints 300 800 0 90 0 0\n",
+                         "move 400 200 380 linear10\n",
+                         "rotate 20\n",
+                         "duck 900 200 300 350 700 800\n",
+                         "hold\n",
+                         "base 10 0 1\n",
+                         "stop\n",
+                         "clear\n",
+                         "status\n",
+                         "params\n"};
   for (u32 k = 0; k < 2000; ++k) {
     g_ctl.step(g_now + k * g_ctl.loop_period_us());
     if (k % 150 == 0) {

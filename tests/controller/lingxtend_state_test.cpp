@@ -19,7 +19,9 @@ class LxState : public ::testing::Test {};
 using Scalars = ::testing::Types<float, double>;
 TYPED_TEST_SUITE(LxState, Scalars);
 
-double deg(double r) { return r * 180.0 / 3.14159265358979323846; }
+double deg(double r) {
+  return r * 180.0 / 3.14159265358979323846;
+}
 
 TYPED_TEST(LxState, CalibrateLearnsTheDriveOffsetsAtTheReferencePose) {
   using T = TypeParam;
@@ -111,7 +113,8 @@ TYPED_TEST(LxState, EveryBusFaultQuickStopsAndNamesTheServo) {
       r.reply("joints 300 900 30 60 10 20");
       r.run(0.2);
       ASSERT_EQ(r.c.state(), State::Moving);
-      r.hal.next_report = BusReport{s, axis, static_cast<u16>(s == Status::ServoFault ? 0x2310 : 0)};
+      r.hal.next_report =
+          BusReport{s, axis, static_cast<u16>(s == Status::ServoFault ? 0x2310 : 0)};
       const int qs = r.hal.quick_stops;
       r.cycle();
       EXPECT_GE(r.hal.quick_stops, qs + 1) << status_name(s);
@@ -144,8 +147,9 @@ TYPED_TEST(LxState, ClearIsRefusedWhileADriveStillReportsAFault) {
   r.hal.fault_code[4] = 0x7500;
   r.cycle();
   EXPECT_EQ(r.c.state(), State::Alarm);
-  EXPECT_TRUE(r.has_line("event alarm 601 servo_fault: theta3 servo reports a fault, error code "
-                         "0x7500"));
+  EXPECT_TRUE(
+      r.has_line("event alarm 601 servo_fault: theta3 servo reports a fault, error code "
+                 "0x7500"));
   EXPECT_EQ(r.reply("clear"),
             "error 601 servo_fault: clear refused: theta3 servo reports a fault, error code "
             "0x7500");
@@ -178,8 +182,9 @@ TYPED_TEST(LxState, MeasuredLimitsAndFollowingErrorRaiseTheAlarm) {
     r.hal.position[4] = static_cast<T>(k_offsets[4] + 93.0 * 3.14159265358979 / 180);
     r.cycle();
     EXPECT_EQ(r.c.state(), State::Alarm);
-    EXPECT_TRUE(r.has_line("event alarm 510 soft_limit: theta3 at 93.00 deg beyond its limit "
-                           "90.00 deg"));
+    EXPECT_TRUE(
+        r.has_line("event alarm 510 soft_limit: theta3 at 93.00 deg beyond its limit "
+                   "90.00 deg"));
   }
   {
     LxRig<T> r;
@@ -188,8 +193,9 @@ TYPED_TEST(LxState, MeasuredLimitsAndFollowingErrorRaiseTheAlarm) {
     r.hal.position[1] = static_cast<T>(k_offsets[1] + 0.2 + 0.196 + 0.010);
     r.hal.position[0] = static_cast<T>(k_offsets[0] + 0.2);
     r.cycle();
-    EXPECT_TRUE(r.has_line("event alarm 510 soft_limit: slider gap at 10.00 mm below its limit "
-                           "20.00 mm"));
+    EXPECT_TRUE(
+        r.has_line("event alarm 510 soft_limit: slider gap at 10.00 mm below its limit "
+                   "20.00 mm"));
   }
   {
     LxRig<T> r;
@@ -266,25 +272,30 @@ TYPED_TEST(LxState, MalformedLinesAreRefusedAndNothingMoves) {
     const char* line;
     const char* reply;
   } cases[] = {
-      {"move 300 200", "error 100 invalid_argument: move takes 3 to 6 arguments, 2 given (move X Y "
-                       "Z [PITCH ROLL] [MODE])"},
+      {"move 300 200",
+       "error 100 invalid_argument: move takes 3 to 6 arguments, 2 given (move X Y "
+       "Z [PITCH ROLL] [MODE])"},
       {"move 300 200 400 fast",
        "error 100 invalid_argument: move MODE: 'fast' is not scurve or linear10"},
       {"move 300 2x0 400", "error 100 invalid_argument: move Y_mm: '2x0' is not a number"},
-      {"joints 1 2 3 4 5", "error 100 invalid_argument: joints takes 6 arguments, 5 given (joints "
-                           "S1 S2 TH1 TH2 TH3 TH4)"},
+      {"joints 1 2 3 4 5",
+       "error 100 invalid_argument: joints takes 6 arguments, 5 given (joints "
+       "S1 S2 TH1 TH2 TH3 TH4)"},
       {"joints 1 2 3 4 5 nan", "error 100 invalid_argument: joints TH4_deg: 'nan' is not a number"},
-      {"duck 1 2 3", "error 100 invalid_argument: duck takes 6 arguments, 3 given (duck X Y Z "
-                     "BAR_Z BAR_X0 BAR_X1)"},
+      {"duck 1 2 3",
+       "error 100 invalid_argument: duck takes 6 arguments, 3 given (duck X Y Z "
+       "BAR_Z BAR_X0 BAR_X1)"},
       {"flyto 1 2 3", "error 400 unknown_command: 'flyto' is not a command (help lists them)"},
       {"jog 1 +", "error 400 unknown_command: 'jog' is not a command (help lists them)"},
       {"move 300 200 400*00", "error 401 bad_checksum: sent *00, the text's is *"},
       {"base 1 2", "error 100 invalid_argument: base takes 3 arguments, 2 given (base X Y YAW)"},
-      {"rotate", "error 100 invalid_argument: rotate takes 1 or 2 arguments, 0 given (rotate "
-                 "SWEEP [PITCH_CHANGE])"},
+      {"rotate",
+       "error 100 invalid_argument: rotate takes 1 or 2 arguments, 0 given (rotate "
+       "SWEEP [PITCH_CHANGE])"},
       {"set loop_hz 5", "error 100 invalid_argument: loop_hz 5 outside [20, 2000] Hz"},
-      {"get no_such", "error 406 unknown_parameter: 'no_such' is not a parameter (params lists "
-                      "them)"},
+      {"get no_such",
+       "error 406 unknown_parameter: 'no_such' is not a parameter (params lists "
+       "them)"},
       {"joints 200 1250 0 90 0 0",
        "error 201 joint_limit: slider 2 at 1250.00 mm beyond its limit 1016.00 mm"},
       {"joints 200 700 0 90 95 0",
@@ -325,8 +336,9 @@ TYPED_TEST(LxState, StatusAndParams) {
   EXPECT_EQ(i[3], "info loop_hz 1000");
   const std::vector<std::string> h = r.send("help");
   EXPECT_EQ(h.size(), protocol::lx::k_help_lines + 1);
-  EXPECT_EQ(h[9], "help move X Y Z [PITCH ROLL] [MODE]: tool tip along a line (mm, deg; "
-                  "scurve|linear10)");
+  EXPECT_EQ(h[9],
+            "help move X Y Z [PITCH ROLL] [MODE]: tool tip along a line (mm, deg; "
+            "scurve|linear10)");
 }
 
 }  // namespace

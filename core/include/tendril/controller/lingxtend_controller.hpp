@@ -273,7 +273,8 @@ class LingxtendController {
     lingxtend::Choice<T> c = lingxtend::choose(model_, f, o);
     if (c.status != Status::Ok) return c;
     const lingxtend::SliderInterval<T>& iv = f.interval[c.interval];
-    const T margin = math::min((iv.s1_max_m - iv.s1_min_m) / static_cast<T>(4), static_cast<T>(0.03));
+    const T margin =
+        math::min((iv.s1_max_m - iv.s1_min_m) / static_cast<T>(4), static_cast<T>(0.03));
     const T s1 = math::clamp(c.q[0], iv.s1_min_m + margin, iv.s1_max_m - margin);
     const lingxtend::Member<T> m = lingxtend::member(model_, f, s1, iv.elbow);
     if (m.status == Status::Ok) c.q = m.q;
@@ -295,11 +296,11 @@ class LingxtendController {
   void measure() {
     for (u8 i = 0; i < k_servo_axes; ++i) q_meas_[i] = fb_[i].position - offset_[i];
   }
-  void advance(T dt);           // the motion's setpoints at its next time
+  void advance(T dt);  // the motion's setpoints at its next time
   bool sample_motion(T tau, Inputs& q, Inputs& qd, Fault<T>& why);
   void hold_cycle(T dt, u32 now_us);
-  void control(T dt);           // the servo commands for the setpoints
-  void hold_commands();         // every drive where it is (alarm, uncalibrated)
+  void control(T dt);    // the servo commands for the setpoints
+  void hold_commands();  // every drive where it is (alarm, uncalibrated)
   void complete_motion();
 
   // ---- members ------------------------------------------------------------------------------
@@ -342,8 +343,8 @@ class LingxtendController {
   Vec3<T> base_rate_{};  // m/s, rad/s, from the last two updates
   u32 base_us_ = 0;
   u32 base_interval_us_ = 20000;  // between the last two updates
-  bool base_fresh_ = false;  // two updates seen since hold began: the rate is known
-  u32 hold_us_ = 0;          // since the last update
+  bool base_fresh_ = false;       // two updates seen since hold began: the rate is known
+  u32 hold_us_ = 0;               // since the last update
 
   // Setpoints and measurements (m, rad).
   Inputs q_set_{};

@@ -69,11 +69,13 @@ typename LingxtendController<T, H>::Reply LingxtendController<T, H>::start_move(
   T rate[6] = {0, 0, 0, 0, 0, 0};  // largest |dq/ds| (m/m, rad/m)
   for (usize k = 1; k <= n; ++k) {
     const T s = line.length_m * static_cast<T>(k) / static_cast<T>(n);
-    const lingxtend::Choice<T> c = solve(line.target_at(s), line.reference_at(s), lingxtend::Policy::Nearest);
+    const lingxtend::Choice<T> c =
+        solve(line.target_at(s), line.reference_at(s), lingxtend::Policy::Nearest);
     if (c.status == Status::InvalidArgument) return refuse(Status::InvalidArgument);
     if (c.status != Status::Ok) return refuse(lx::limit_fault(c.limit, Status::JointLimit));
     const T ds = line.length_m / static_cast<T>(n);
-    for (usize i = 0; i < 6 && ds > 0; ++i) rate[i] = math::max(rate[i], math::fabs(c.q[i] - q[i]) / ds);
+    for (usize i = 0; i < 6 && ds > 0; ++i)
+      rate[i] = math::max(rate[i], math::fabs(c.q[i] - q[i]) / ds);
     if (linear10) points_.q[k - 1] = c.q;
     q = c.q;
   }
@@ -156,8 +158,8 @@ typename LingxtendController<T, H>::Reply LingxtendController<T, H>::start_hold(
   if (e.status != Status::Ok) return refuse(e.status);
   // The tool's pose in the world: the base's pose composed with the arm's.
   const T c = math::cos(base_[2]), s = math::sin(base_[2]);
-  world_p_ = Vec3<T>{{base_[0] + c * e.p_m[0] - s * e.p_m[1], base_[1] + s * e.p_m[0] + c * e.p_m[1],
-                      e.p_m[2]}};
+  world_p_ = Vec3<T>{
+      {base_[0] + c * e.p_m[0] - s * e.p_m[1], base_[1] + s * e.p_m[0] + c * e.p_m[1], e.p_m[2]}};
   world_heading_ = e.heading_rad + base_[2];
   world_pitch_ = e.pitch_rad;
   world_roll_ = e.roll_rad;

@@ -197,8 +197,8 @@ bool LingxtendController<T, H>::hold_target(const Vec3<T>& base, Inputs& out, Fa
                  math::sqrt(static_cast<T>(1) - s1 * s1);
     const T x = model_.d2_m * c1 + f.run_m * math::cos(heading);
     const T th1 = math::atan2(s1, c1);
-    Inputs q{{f.x0_m - x, f.x0_m - x + f.span_m, th1, math::wrap_angle(heading - th1),
-              world_pitch_, world_roll_}};
+    Inputs q{{f.x0_m - x, f.x0_m - x + f.span_m, th1, math::wrap_angle(heading - th1), world_pitch_,
+              world_roll_}};
     const lingxtend::LimitViolation<T> v = lingxtend::enforce_limits(model_, q);
     why = v.violated ? lx::limit_fault(v, Status::JointLimit)
                      : make_fault(Status::JointLimit, 0, static_cast<T>(0), static_cast<T>(0));
@@ -264,8 +264,8 @@ void LingxtendController<T, H>::control(T dt) {
     cmd_[i] = ServoCommand<T>{ServoMode::Velocity, q_set_[i] + offset_[i], u, static_cast<T>(0)};
   }
   for (usize i = 2; i < 6; ++i) {
-    cmd_[i] = ServoCommand<T>{ServoMode::Position, q_set_[i] + offset_[i], qd_set_[i],
-                              static_cast<T>(0)};
+    cmd_[i] =
+        ServoCommand<T>{ServoMode::Position, q_set_[i] + offset_[i], qd_set_[i], static_cast<T>(0)};
   }
 }
 

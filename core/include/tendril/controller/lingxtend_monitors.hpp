@@ -72,7 +72,8 @@ template <typename T>
 inline MeasuredLimits<T> measured_limits(const lingxtend::Model<T>& m) {
   MeasuredLimits<T> l{};
   const T span_min = lingxtend::min_span(m);
-  l.slider[0] = lingxtend::Range<T>{static_cast<T>(0), m.rail_length_m - m.slider_length_m - span_min};
+  l.slider[0] =
+      lingxtend::Range<T>{static_cast<T>(0), m.rail_length_m - m.slider_length_m - span_min};
   l.slider[1] = lingxtend::Range<T>{span_min, m.rail_length_m - m.slider_length_m};
   l.gap = lingxtend::Range<T>{m.min_gap_m, lingxtend::max_span(m) - m.slider_length_m};
   for (usize j = 0; j < 4; ++j) l.joint[j] = m.joint_rad[j];
@@ -96,7 +97,8 @@ inline Fault<T> check_measured_limits(const MeasuredLimits<T>& l, const lingxten
   }
   const T gap = q[1] - q[0] - l.carriage_m;
   if (gap < l.gap.min - margin_m || gap > l.gap.max + margin_m) {
-    return make_fault(Status::SoftLimit, 7, gap * mm, (gap < l.gap.min ? l.gap.min : l.gap.max) * mm);
+    return make_fault(Status::SoftLimit, 7, gap * mm,
+                      (gap < l.gap.min ? l.gap.min : l.gap.max) * mm);
   }
   for (usize j = 0; j < 4; ++j) {
     const lingxtend::Range<T>& r = l.joint[j];

@@ -120,8 +120,7 @@ inline Fault<T> check_fault(const lingxtend::MotionCheck<T>& c) {
       const bool slider = c.input == 1 || c.input == 2;
       const T k = slider ? mm : math::rad_to_deg(static_cast<T>(1));
       const i8 add = c.quantity == Quantity::Acceleration ? 10 : 0;
-      return make_fault(Status::Infeasible, static_cast<i8>(c.input + add), c.value * k,
-                        c.max * k);
+      return make_fault(Status::Infeasible, static_cast<i8>(c.input + add), c.value * k, c.max * k);
     }
     case Quantity::Clearance:
       return make_fault(Status::Infeasible, 9, c.value * mm, c.max * mm);

@@ -19,27 +19,27 @@ namespace controller {
 namespace lx {
 
 enum class ParamId : u8 {
-  LoopHz = 0,        // control-loop rate: 60 (the paper) or 1000 (ours), anything between
-  MoveSpeedMmS,      // tool-tip speed of `move` along its line
-  PathAccelMmS2,     // ... its acceleration and jerk
+  LoopHz = 0,     // control-loop rate: 60 (the paper) or 1000 (ours), anything between
+  MoveSpeedMmS,   // tool-tip speed of `move` along its line
+  PathAccelMmS2,  // ... its acceleration and jerk
   PathJerkMmS3,
-  SpeedPct,          // the inputs' rate limits of the model, scaled (joints, linear10, duck,
-                     // rotate, stops)
-  FollowSliderMm,    // following-error limit of a slider
-  FollowJointDeg,    // ... of a joint
-  MarginMm,          // how far a measured slider or the gap may pass its limit before the alarm
-  MarginDeg,         // ... a joint
-  DuckClearanceMm,   // kept between the arm and a bar's underside when ducking
-  BaseTimeoutMs,     // `hold`: the longest wait between two `base` updates
-  IkPolicy,          // posture of `move`: 0 nearest, 1 least slider travel, 2 most clearance
-  StopMs,            // controlled stop: time to ramp the motion's speed to zero
-  Seg1Kp,            // slider PID, rail [0, 10] mm: kp (1/s), ki (1/s^2), kd (-)
+  SpeedPct,         // the inputs' rate limits of the model, scaled (joints, linear10, duck,
+                    // rotate, stops)
+  FollowSliderMm,   // following-error limit of a slider
+  FollowJointDeg,   // ... of a joint
+  MarginMm,         // how far a measured slider or the gap may pass its limit before the alarm
+  MarginDeg,        // ... a joint
+  DuckClearanceMm,  // kept between the arm and a bar's underside when ducking
+  BaseTimeoutMs,    // `hold`: the longest wait between two `base` updates
+  IkPolicy,         // posture of `move`: 0 nearest, 1 least slider travel, 2 most clearance
+  StopMs,           // controlled stop: time to ramp the motion's speed to zero
+  Seg1Kp,           // slider PID, rail [0, 10] mm: kp (1/s), ki (1/s^2), kd (-)
   Seg1Ki,
   Seg1Kd,
-  Seg2Kp,            // [10, 500] mm
+  Seg2Kp,  // [10, 500] mm
   Seg2Ki,
   Seg2Kd,
-  Seg3Kp,            // [500, 1212] mm
+  Seg3Kp,  // [500, 1212] mm
   Seg3Ki,
   Seg3Kd,
   Count

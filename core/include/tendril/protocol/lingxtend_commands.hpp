@@ -73,37 +73,37 @@ struct StatusReport {
   Status fault;  // the latched alarm, or Ok
   Detail<T> fault_detail;
   bool calibrated;
-  bool holding_pose;       // `hold` is keeping the tool's world pose
-  T joints[6];             // measured s1, s2 (mm), theta1..theta4 (deg)
-  T position_mm[3];        // measured tool tip (FK of the measured inputs)
-  T target_joints[6];      // the setpoints now
-  T target_mm[3];          // the tool tip of the setpoints
-  T base[3];               // the base's last pose: x, y (mm), yaw (deg)
-  T time_s;                // controller time since start
+  bool holding_pose;   // `hold` is keeping the tool's world pose
+  T joints[6];         // measured s1, s2 (mm), theta1..theta4 (deg)
+  T position_mm[3];    // measured tool tip (FK of the measured inputs)
+  T target_joints[6];  // the setpoints now
+  T target_mm[3];      // the tool tip of the setpoints
+  T base[3];           // the base's last pose: x, y (mm), yaw (deg)
+  T time_s;            // controller time since start
 };
 
 // The command with Verb value i. Fields in program memory: read them through the accessors.
 inline const CommandSpec& command_spec(usize i) {
-  static const CommandSpec table[k_command_count]
-      __attribute__((section(".progmem.data.tendril_lx_commands"))) = {
-          {"help", "", "list the commands"},
-          {"info", "", "arm, firmware version, protocol, loop rate"},
-          {"params", "", "every parameter: value, unit, range"},
-          {"get", "NAME", "one parameter"},
-          {"set", "NAME VALUE", "change a parameter (applied at once)"},
-          {"status", "", "one status report"},
-          {"report", "RATE_hz", "push status reports at 0..100 Hz (0: off)"},
-          {"calibrate", "[S1 S2 TH1 TH2 TH3 TH4]", "the drives stand at the reference (or this) pose"},
-          {"joints", "S1 S2 TH1 TH2 TH3 TH4", "synchronised move of the six inputs (mm, deg)"},
-          {"move", "X Y Z [PITCH ROLL] [MODE]", "tool tip along a line (mm, deg; scurve|linear10)"},
-          {"rotate", "SWEEP [PITCH_CHANGE]", "turn the tool about its fixed tip (deg)"},
-          {"duck", "X Y Z BAR_Z BAR_X0 BAR_X1", "pass under a bar to a point (mm)"},
-          {"hold", "", "keep the tool's world pose while the base moves"},
-          {"base", "X Y YAW", "the mobile base's pose in the world (mm, deg)"},
-          {"stop", "", "controlled stop along the path, then idle"},
-          {"clear", "", "acknowledge and clear a latched alarm"},
-          {"estop", "", "emergency stop: quick stop, alarm latched"},
-      };
+  static const CommandSpec table[k_command_count] __attribute__((
+      section(".progmem.data.tendril_lx_commands"))) = {
+      {"help", "", "list the commands"},
+      {"info", "", "arm, firmware version, protocol, loop rate"},
+      {"params", "", "every parameter: value, unit, range"},
+      {"get", "NAME", "one parameter"},
+      {"set", "NAME VALUE", "change a parameter (applied at once)"},
+      {"status", "", "one status report"},
+      {"report", "RATE_hz", "push status reports at 0..100 Hz (0: off)"},
+      {"calibrate", "[S1 S2 TH1 TH2 TH3 TH4]", "the drives stand at the reference (or this) pose"},
+      {"joints", "S1 S2 TH1 TH2 TH3 TH4", "synchronised move of the six inputs (mm, deg)"},
+      {"move", "X Y Z [PITCH ROLL] [MODE]", "tool tip along a line (mm, deg; scurve|linear10)"},
+      {"rotate", "SWEEP [PITCH_CHANGE]", "turn the tool about its fixed tip (deg)"},
+      {"duck", "X Y Z BAR_Z BAR_X0 BAR_X1", "pass under a bar to a point (mm)"},
+      {"hold", "", "keep the tool's world pose while the base moves"},
+      {"base", "X Y YAW", "the mobile base's pose in the world (mm, deg)"},
+      {"stop", "", "controlled stop along the path, then idle"},
+      {"clear", "", "acknowledge and clear a latched alarm"},
+      {"estop", "", "emergency stop: quick stop, alarm latched"},
+  };
   return table[i < k_command_count ? i : 0];
 }
 

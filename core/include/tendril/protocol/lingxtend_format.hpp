@@ -110,10 +110,10 @@ bool put_lx_message(LineBuffer<C>& b, Status s, const Detail<T>& d, bool has_req
       } else {
         b.put(x.bus);
       }
-      b.put(s == Status::ServoTimeout   ? x.servo_silent
-            : s == Status::ServoFault   ? x.servo_fault
-            : s == Status::BusOverload  ? x.storm
-                                        : x.bad_frame);
+      b.put(s == Status::ServoTimeout  ? x.servo_silent
+            : s == Status::ServoFault  ? x.servo_fault
+            : s == Status::BusOverload ? x.storm
+                                       : x.bad_frame);
       if (s == Status::ServoFault) {
         b.put(x.error_code);
         put_hex4(b, static_cast<u16>(d.value));

@@ -149,8 +149,8 @@ ParseResult<T> parse_request(const char* text, usize n) {
       q.name[name.n] = '\0';
       if (set) {
         if (!parse_number(a[1].s, a[1].n, q.arg[0])) {
-          return failure(r, Status::InvalidArgument, ParseProblem::NotANumber, x.arg_value,
-                         x.empty, a[1]);
+          return failure(r, Status::InvalidArgument, ParseProblem::NotANumber, x.arg_value, x.empty,
+                         a[1]);
         }
         q.argc = 1;
       }
