@@ -214,6 +214,12 @@ ParseResult<T> parse_request(const char* text, usize n) {
         k = argc - 1;
       }
       if (k != 3 && k != 5) return count_error(r, lx.count_3_6, argc);
+      // A mode word where a number belongs: the numbers are too few, say so.
+      for (usize i = 0; i < 2 && k == argc; ++i) {
+        if (equals_word(a[k - 1].s, a[k - 1].n, FlashText{lx.modes[i].c})) {
+          return count_error(r, lx.count_3_6, argc);
+        }
+      }
       numbers(k, lx.arg_xyz);
       return r;
     }
