@@ -55,8 +55,9 @@ TYPED_TEST(LxMotion, MoveReachesItsTargetInBothModes) {
     EXPECT_NEAR(r.plant()[4], 0, 2e-3);
     EXPECT_NEAR(r.plant()[5], 0, 2e-3);
   }
-  // With a pitch and roll asked for (double only: in float the IK along this line fails a
-  // point short of its limits, and the motion stops with an alarm).
+  // With a pitch and roll asked for (double only: in float the nearest-member IK along this
+  // line changes the posture abruptly part way, slider 1's setpoint runs at 0.47 m/s with too
+  // little feed-forward, and the following-error monitor stops the arm).
   if (sizeof(T) < 8) return;
   LxRig<T> r;
   r.reply("calibrate");
