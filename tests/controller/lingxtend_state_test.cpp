@@ -40,6 +40,20 @@ TYPED_TEST(LxState, CalibrateLearnsTheDriveOffsetsAtTheReferencePose) {
   for (usize i = 0; i < 6; ++i) EXPECT_NEAR(r.c.measured()[i], ref[i], 1e-4) << i;
 }
 
+TYPED_TEST(LxState, UncalibratedDrivesHoldWhereTheyStood) {
+  using T = TypeParam;
+  LxRig<T> r;
+  r.run(0.05);
+  const T joint = r.hal.position[3], slider = r.hal.position[0];
+  // Pushed away (a sag, a knock): the drives are held at where they stood, not where they are.
+  r.hal.position[3] += T(0.05);
+  r.hal.position[0] += T(0.01);
+  r.run(1.5);
+  EXPECT_EQ(r.c.state(), State::Uncalibrated);
+  EXPECT_NEAR(r.hal.position[3], joint, 1e-4);
+  EXPECT_NEAR(r.hal.position[0], slider, 2e-4);
+}
+
 TYPED_TEST(LxState, CalibrateAtAGivenPose) {
   using T = TypeParam;
   const lingxtend::Inputs<T> at{{T(0.25), T(0.8), T(0.2), T(1.2), T(-0.1), T(0.3)}};

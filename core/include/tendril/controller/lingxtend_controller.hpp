@@ -92,6 +92,7 @@ class LingxtendController {
     const BusReport r = hal_.read(fb_, now_us);
     (void)r;
     measure();
+    latch_hold();
     q_set_ = q_meas_;
     qd_set_ = Inputs{};
     state_ = protocol::State::Uncalibrated;
@@ -300,7 +301,14 @@ class LingxtendController {
   bool sample_motion(T tau, Inputs& q, Inputs& qd, Fault<T>& why);
   void hold_cycle(T dt, u32 now_us);
   void control(T dt);    // the servo commands for the setpoints
-  void hold_commands();  // every drive where it is (alarm, uncalibrated)
+  void hold_commands();  // every drive where it is (alarm: the drives are quick-stopped)
+  void uncalibrated_commands(T dt);  // every drive held where it stood (hold_raw_)
+  void latch_hold() {
+    for (u8 i = 0; i < k_servo_axes; ++i) {
+      hold_raw_[i] = math::isfinite(fb_[i].position) ? fb_[i].position : static_cast<T>(0);
+    }
+    reset_control();
+  }
   void complete_motion();
 
   // ---- members ------------------------------------------------------------------------------
@@ -350,7 +358,8 @@ class LingxtendController {
   Inputs q_set_{};
   Inputs qd_set_{};
   Inputs q_meas_{};
-  Inputs offset_{};  // drive reading - input, per axis, set by calibrate
+  Inputs offset_{};    // drive reading - input, per axis, set by calibrate
+  Inputs hold_raw_{};  // uncalibrated: where each drive is held (its own units)
   ServoFeedback<T> fb_[k_servo_axes] = {};
   ServoCommand<T> cmd_[k_servo_axes] = {};
 

@@ -220,7 +220,7 @@ typename LingxtendController<T, H>::Reply LingxtendController<T, H>::clear(u32 n
   fault_ = no_fault<T>();
   q_set_ = q_meas_;  // hold where the quick stop left the arm
   set_goal(q_set_);
-  reset_control();
+  latch_hold();
   go_idle();
   return ok();
 }

@@ -46,7 +46,7 @@ void LingxtendController<T, H>::step(u32 now_us) {
     return;
   }
   if (!calibrated_) {
-    hold_commands();
+    uncalibrated_commands(dt);
     hal_.write(cmd_, now_us);
     return;
   }
@@ -266,6 +266,21 @@ void LingxtendController<T, H>::control(T dt) {
   for (usize i = 2; i < 6; ++i) {
     cmd_[i] =
         ServoCommand<T>{ServoMode::Position, q_set_[i] + offset_[i], qd_set_[i], static_cast<T>(0)};
+  }
+}
+
+template <typename T, typename H>
+void LingxtendController<T, H>::uncalibrated_commands(T dt) {
+  // Where the drives stood at power-up (or at clear), in their own units: a position-mode
+  // drive told to hold wherever it is measured would follow any sag.
+  for (usize i = 0; i < 2; ++i) {
+    const T p = fb_[i].position;
+    const T u = slider_pid_[i].step(math::fabs(hold_raw_[i] - p), hold_raw_[i], p, dt);
+    cmd_[i] = ServoCommand<T>{ServoMode::Velocity, hold_raw_[i], u, static_cast<T>(0)};
+  }
+  for (usize i = 2; i < 6; ++i) {
+    cmd_[i] =
+        ServoCommand<T>{ServoMode::Position, hold_raw_[i], static_cast<T>(0), static_cast<T>(0)};
   }
 }
 
