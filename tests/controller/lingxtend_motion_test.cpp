@@ -55,10 +55,7 @@ TYPED_TEST(LxMotion, MoveReachesItsTargetInBothModes) {
     EXPECT_NEAR(r.plant()[4], 0, 2e-3);
     EXPECT_NEAR(r.plant()[5], 0, 2e-3);
   }
-  // With a pitch and roll asked for (double only: in float the nearest-member IK along this
-  // line changes the posture abruptly part way, slider 1's setpoint runs at 0.47 m/s with too
-  // little feed-forward, and the following-error monitor stops the arm).
-  if (sizeof(T) < 8) return;
+  // With a pitch and roll asked for.
   LxRig<T> r;
   r.reply("calibrate");
   ASSERT_EQ(r.reply("move 420 180 330 -20 15"), "ok");

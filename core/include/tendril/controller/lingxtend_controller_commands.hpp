@@ -67,6 +67,8 @@ typename LingxtendController<T, H>::Reply LingxtendController<T, H>::start_move(
   const usize n = linear10 ? lx::k_linear_points : 64;
   Inputs q = q_set_;
   T rate[6] = {0, 0, 0, 0, 0, 0};  // largest |dq/ds| (m/m, rad/m)
+  T bend[6] = {0, 0, 0, 0, 0, 0};  // largest |d2q/ds2| (1/m, rad/m^2)
+  T last[6] = {0, 0, 0, 0, 0, 0};  // the previous step's dq/ds
   for (usize k = 1; k <= n; ++k) {
     const T s = line.length_m * static_cast<T>(k) / static_cast<T>(n);
     const lingxtend::Choice<T> c =
@@ -74,8 +76,12 @@ typename LingxtendController<T, H>::Reply LingxtendController<T, H>::start_move(
     if (c.status == Status::InvalidArgument) return refuse(Status::InvalidArgument);
     if (c.status != Status::Ok) return refuse(lx::limit_fault(c.limit, Status::JointLimit));
     const T ds = line.length_m / static_cast<T>(n);
-    for (usize i = 0; i < 6 && ds > 0; ++i)
-      rate[i] = math::max(rate[i], math::fabs(c.q[i] - q[i]) / ds);
+    for (usize i = 0; i < 6 && ds > 0; ++i) {
+      const T d = (c.q[i] - q[i]) / ds;
+      rate[i] = math::max(rate[i], math::fabs(d));
+      if (k > 1) bend[i] = math::max(bend[i], math::fabs(d - last[i]) / ds);
+      last[i] = d;
+    }
     if (linear10) points_.q[k - 1] = c.q;
     q = c.q;
   }
@@ -87,13 +93,19 @@ typename LingxtendController<T, H>::Reply LingxtendController<T, H>::start_move(
     set_goal(q);
     return ok();
   }
-  // The path speed the inputs allow (with 10 % kept for what the points miss).
+  // The path speed the inputs allow (with 10 % kept for what the points miss): each input's
+  // rate |dq/ds| v within its speed, and the posture's bend |d2q/ds2| v^2 within its
+  // acceleration.
   const T asked = mm(params_[lx::ParamId::MoveSpeedMmS]);
   T v = asked;
   usize slowest = 0;
   for (usize i = 0; i < 6; ++i) {
     if (rate[i] > 0 && static_cast<T>(0.9) * lim.speed[i] / rate[i] < v) {
       v = static_cast<T>(0.9) * lim.speed[i] / rate[i];
+      slowest = i;
+    }
+    if (bend[i] > 0 && math::sqrt(static_cast<T>(0.9) * lim.accel[i] / bend[i]) < v) {
+      v = math::sqrt(static_cast<T>(0.9) * lim.accel[i] / bend[i]);
       slowest = i;
     }
   }
