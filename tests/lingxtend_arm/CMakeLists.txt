@@ -1,0 +1,5 @@
+# The virtual LingXtend arm (sim/lingxtend_arm): controller, protocol, servo-bus master and the
+# simulated drives together.
+tendril_add_test(lingxtend_arm_test
+  SOURCES virtual_lingxtend_test.cpp
+  LIBS tendril::sim_lingxtend_arm)
