@@ -42,7 +42,8 @@ struct FakeServos {
   bool fault_bit[k_servo_axes] = {};                   // stays until cleared by the test
   u16 fault_code[k_servo_axes] = {};
   bool nan_position[k_servo_axes] = {};
-  bool stuck[k_servo_axes] = {};  // the drive does not move, whatever it is told
+  bool stuck[k_servo_axes] = {};   // the drive does not move, whatever it is told
+  bool absent[k_servo_axes] = {};  // the drive has not answered (present false, reads 0)
 
   // Puts the arm at inputs q (m, rad), at rest, with the drives' readings offset by `off`.
   void place(const T (&q)[k_servo_axes], const T (&off)[k_servo_axes]) {
@@ -102,11 +103,11 @@ struct FakeServos {
     advance_to(now_us);
     ++reads;
     for (u8 i = 0; i < k_servo_axes; ++i) {
-      fb[i].present = true;
+      fb[i].present = !absent[i];
       fb[i].enabled = enabled && !stopped;
       fb[i].fault = fault_bit[i];
       fb[i].error_code = fault_code[i];
-      fb[i].position = nan_position[i] ? std::nan("") : position[i];
+      fb[i].position = nan_position[i] ? std::nan("") : absent[i] ? T(0) : position[i];
       fb[i].velocity = velocity[i];
       fb[i].current_a = 0;
     }

@@ -54,6 +54,38 @@ TYPED_TEST(LxState, UncalibratedDrivesHoldWhereTheyStood) {
   EXPECT_NEAR(r.hal.position[0], slider, 2e-4);
 }
 
+// A drive that has not answered at power-up is held where it first reports, never sent to the
+// zero its silence reads as; a bus fault at power-up is an alarm at once.
+TYPED_TEST(LxState, PowerUpWithADriveNotYetAnsweringOrABusFault) {
+  using T = TypeParam;
+  FakeServos<T> hal;
+  const T q[6] = {T(0.2), T(0.7), T(0), T(1.5), T(0), T(0)};
+  T off[6];
+  for (int i = 0; i < 6; ++i) off[i] = static_cast<T>(k_offsets[i]);
+  hal.place(q, off);
+  hal.absent[3] = true;
+  LingxtendController<T, FakeServos<T>> c(hal);
+  c.begin(0);
+  u32 now = 0;
+  const T p3 = hal.position[3];
+  for (int k = 0; k < 200; ++k) {
+    if (k == 100) hal.absent[3] = false;
+    now += c.loop_period_us();
+    c.step(now);
+    ASSERT_NEAR(hal.position[3], p3, 1e-5) << k;
+  }
+  EXPECT_EQ(c.state(), State::Uncalibrated);
+  FakeServos<T> bad;
+  bad.place(q, off);
+  bad.next_report = BusReport{Status::ServoTimeout, 5, 0};
+  LingxtendController<T, FakeServos<T>> d(bad);
+  d.begin(0);
+  EXPECT_EQ(d.state(), State::Alarm);
+  EXPECT_EQ(d.fault().status, Status::ServoTimeout);
+  EXPECT_EQ(d.fault().detail.index, 6);
+  EXPECT_EQ(bad.quick_stops, 1);
+}
+
 TYPED_TEST(LxState, CalibrateAtAGivenPose) {
   using T = TypeParam;
   const lingxtend::Inputs<T> at{{T(0.25), T(0.8), T(0.2), T(1.2), T(-0.1), T(0.3)}};

@@ -86,11 +86,13 @@ class LingxtendController {
     apply_params();
   }
 
-  // Power-up: the drives enabled (they hold where they are), a Boot event; Uncalibrated.
+  // Power-up: the drives enabled (they hold where they are), a Boot event; Uncalibrated, or
+  // Alarm if the first read reports a bus fault.
   void begin(u32 now_us) {
     hal_.enable(true, now_us);
     const BusReport r = hal_.read(fb_, now_us);
-    (void)r;
+    Fault<T> f = lx::check_bus(r, fb_);
+    if (!f.raised()) f = lx::check_feedback(fb_);
     measure();
     latch_hold();
     q_set_ = q_meas_;
@@ -100,6 +102,7 @@ class LingxtendController {
     last_us_ = now_us;
     first_step_ = true;
     push_event(protocol::EventKind::Boot, no_fault<T>());
+    if (f.raised()) raise(f, now_us);  // a drive silent or faulty from the start
   }
 
   // One control cycle at now_us (call every loop_period_us()).
@@ -300,12 +303,15 @@ class LingxtendController {
   void advance(T dt);  // the motion's setpoints at its next time
   bool sample_motion(T tau, Inputs& q, Inputs& qd, Fault<T>& why);
   void hold_cycle(T dt, u32 now_us);
-  void control(T dt);    // the servo commands for the setpoints
-  void hold_commands();  // every drive where it is (alarm: the drives are quick-stopped)
+  void control(T dt);                // the servo commands for the setpoints
+  void hold_commands();              // alarm: velocity zero to every (quick-stopped) drive
   void uncalibrated_commands(T dt);  // every drive held where it stood (hold_raw_)
+  // Latches where each drive stands; a drive that has not answered yet is latched when it
+  // first does (uncalibrated_commands), never at a made-up position.
   void latch_hold() {
     for (u8 i = 0; i < k_servo_axes; ++i) {
-      hold_raw_[i] = math::isfinite(fb_[i].position) ? fb_[i].position : static_cast<T>(0);
+      held_[i] = fb_[i].present && math::isfinite(fb_[i].position);
+      hold_raw_[i] = held_[i] ? fb_[i].position : static_cast<T>(0);
     }
     reset_control();
   }
@@ -358,8 +364,9 @@ class LingxtendController {
   Inputs q_set_{};
   Inputs qd_set_{};
   Inputs q_meas_{};
-  Inputs offset_{};    // drive reading - input, per axis, set by calibrate
-  Inputs hold_raw_{};  // uncalibrated: where each drive is held (its own units)
+  Inputs offset_{};               // drive reading - input, per axis, set by calibrate
+  Inputs hold_raw_{};             // uncalibrated: where each drive is held (its own units)
+  bool held_[k_servo_axes] = {};  // hold_raw_[i] latched from a reading
   ServoFeedback<T> fb_[k_servo_axes] = {};
   ServoCommand<T> cmd_[k_servo_axes] = {};
 

@@ -273,23 +273,32 @@ template <typename T, typename H>
 void LingxtendController<T, H>::uncalibrated_commands(T dt) {
   // Where the drives stood at power-up (or at clear), in their own units: a position-mode
   // drive told to hold wherever it is measured would follow any sag.
+  for (u8 i = 0; i < k_servo_axes; ++i) {
+    if (!held_[i] && fb_[i].present && math::isfinite(fb_[i].position)) {
+      held_[i] = true;
+      hold_raw_[i] = fb_[i].position;
+    }
+  }
   for (usize i = 0; i < 2; ++i) {
     const T p = fb_[i].position;
-    const T u = slider_pid_[i].step(math::fabs(hold_raw_[i] - p), hold_raw_[i], p, dt);
+    const T u = held_[i] ? slider_pid_[i].step(math::fabs(hold_raw_[i] - p), hold_raw_[i], p, dt)
+                         : static_cast<T>(0);
     cmd_[i] = ServoCommand<T>{ServoMode::Velocity, hold_raw_[i], u, static_cast<T>(0)};
   }
   for (usize i = 2; i < 6; ++i) {
-    cmd_[i] =
-        ServoCommand<T>{ServoMode::Position, hold_raw_[i], static_cast<T>(0), static_cast<T>(0)};
+    // Not latched yet: velocity zero, which stands still whatever the drive's position reads.
+    cmd_[i] = ServoCommand<T>{held_[i] ? ServoMode::Position : ServoMode::Velocity, hold_raw_[i],
+                              static_cast<T>(0), static_cast<T>(0)};
   }
 }
 
 template <typename T, typename H>
 void LingxtendController<T, H>::hold_commands() {
+  // The drives are quick-stopped and hold on their own ramps and brakes; what they are sent
+  // is velocity zero, which stands still whatever a drive's position reads.
   for (u8 i = 0; i < k_servo_axes; ++i) {
-    const T p = math::isfinite(fb_[i].position) ? fb_[i].position : cmd_[i].position;
-    cmd_[i] = ServoCommand<T>{i < 2 ? ServoMode::Velocity : ServoMode::Position, p,
-                              static_cast<T>(0), static_cast<T>(0)};
+    const T p = math::isfinite(fb_[i].position) ? fb_[i].position : static_cast<T>(0);
+    cmd_[i] = ServoCommand<T>{ServoMode::Velocity, p, static_cast<T>(0), static_cast<T>(0)};
   }
 }
 
