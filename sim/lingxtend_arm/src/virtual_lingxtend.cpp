@@ -202,6 +202,12 @@ void VirtualLingxtend::cycle() {
 }
 
 void VirtualLingxtend::advance_to(u64 now_us) {
+  if (options_.bus_path == LxBusPath::SlcanPty && next_cycle_us_ + 2 * controller_->loop_period_us() <= now_us) {
+    // Late (the process was not scheduled): a real-time loop runs its next cycle now, it does
+    // not race through the missed ones; the bus on the wall clock would see their SYNCs in a
+    // burst and the drives' answers to none of them.
+    next_cycle_us_ = now_us;
+  }
   while (next_cycle_us_ <= now_us) {
     if (next_cycle_us_ > now_us_) now_us_ = next_cycle_us_;
     run_bus_to(now_us_);
