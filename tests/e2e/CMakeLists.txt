@@ -11,3 +11,12 @@ target_compile_definitions(tendril_e2e_test PRIVATE
   TENDRIL_SIM="$<TARGET_FILE:tendril-sim>"
   TENDRIL_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
 add_dependencies(tendril_e2e_test tendril tendril-sim)
+
+# The LingXtend arm end to end: tendril-sim --arm lingxtend, its protocol pty driven by the
+# link library's client, its servo bus through the SLCAN pty.
+tendril_add_test(tendril_lingxtend_e2e_test
+  SOURCES lingxtend_e2e_test.cpp sim_process.cpp
+  LIBS tendril::host)
+target_compile_definitions(tendril_lingxtend_e2e_test PRIVATE
+  TENDRIL_SIM="$<TARGET_FILE:tendril-sim>")
+add_dependencies(tendril_lingxtend_e2e_test tendril-sim)
