@@ -33,7 +33,7 @@ template <typename T>
 inline Fault<T> check_soft_limits(const worm3dof::Model<T>& soft, const worm3dof::Joints<T>& q,
                                   T margin_rad) {
   for (usize i = 0; i < 4; ++i) {
-    const worm3dof::Range<T> r = worm3dof::joint_range(soft, i);
+    const worm3dof::Range<T> r = i < 3 ? soft.joint_rad[i] : worm3dof::theta4_range(soft);
     if (q[i] < r.min - margin_rad || q[i] > r.max + margin_rad || !math::isfinite(q[i])) {
       const T bound = q[i] < r.min ? r.min : r.max;
       return make_fault(Status::SoftLimit, static_cast<i8>(i + 1), math::rad_to_deg(q[i]),
@@ -98,10 +98,11 @@ class SpeedMonitor {
                   T axis_limit_rad_s, T tol) {
     Fault<T> f = no_fault<T>();
     if (have_ && dt_s > 0) {
-      endpoint_m_s_ = norm(p_m - p_) / dt_s;
+      const T inv_dt = static_cast<T>(1) / dt_s;  // one division for the four speeds
+      endpoint_m_s_ = norm(p_m - p_) * inv_dt;
       const T k = static_cast<T>(1) + tol;
       for (usize i = 0; i < 3 && !f.raised(); ++i) {
-        axis_rad_s_[i] = (a_rad[i] - a_[i]) / dt_s;
+        axis_rad_s_[i] = (a_rad[i] - a_[i]) * inv_dt;
         if (math::fabs(axis_rad_s_[i]) > k * axis_limit_rad_s) {
           f = make_fault(Status::SpeedLimit, static_cast<i8>(i + 1),
                          math::rad_to_deg(axis_rad_s_[i]), math::rad_to_deg(axis_limit_rad_s));
@@ -204,8 +205,9 @@ class CollisionMonitor {
     if (!(dt_s > 0)) return f;
     if (!have_) reset(axes);
     const T k = dt_s / (p.filter_s + dt_s);
+    const T inv_dt = static_cast<T>(1) / dt_s;  // one division for the three speeds
     for (usize i = 0; i < 3; ++i) {
-      const T w = (axes[i] - a_[i]) / dt_s;
+      const T w = (axes[i] - a_[i]) * inv_dt;
       T effort = v[i] - p.k_emf_v_s * w;
       if (p.use_current) {
         // The sense resistor gives the magnitude; the sign is that of V - K_e w (a motor
