@@ -59,3 +59,6 @@ add_library(tendril::host ALIAS tendril_host)
 
 # The experiments on the virtual arm: a library of their own (experiments.cmake).
 include(experiments.cmake)
+
+# The LingXtend experiments on the virtual LingXtend arm (lingxtend_experiments.cmake).
+include(lingxtend_experiments.cmake)

@@ -16,6 +16,7 @@ add_library(tendril_cli STATIC
   arm_teleop_keys.cpp
   cmd_analyze.cpp
   cmd_experiment.cpp
+  cmd_experiment_lingxtend.cpp
   cmd_fk.cpp
   cmd_ik.cpp
   cmd_info.cpp
@@ -41,7 +42,7 @@ target_link_libraries(tendril_cli PUBLIC tendril::virtual_arm tendril::host tend
                       CLI11::CLI11 nlohmann_json::nlohmann_json)
 
 # `tendril experiment` runs the experiments on the virtual arm (host/experiments.cmake).
-target_link_libraries(tendril_cli PUBLIC tendril::experiments)
+target_link_libraries(tendril_cli PUBLIC tendril::experiments tendril::lingxtend_experiments)
 
 add_executable(tendril main.cpp)
 target_link_libraries(tendril PRIVATE tendril_cli tendril::host tendril::core CLI11::CLI11

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "cmd_experiment_lingxtend.hpp"
 #include "command.hpp"
 #include "error.hpp"
 #include "numbers.hpp"
@@ -170,6 +171,12 @@ bool temporary_lines_in_force(const ex::Results& r) {
 
 Output run_experiment(const ExperimentState& st, const Arm& arm) {
   const std::string kind(trim(st.kind));
+  if (arm.name == "lingxtend") {
+    if (!st.common.arm.model_file.empty())
+      throw CliError::input(
+          "experiment runs the controller's built-in lingxtend model; --model is not used");
+    return run_lingxtend_experiment(kind, unguard(st.out), st.quick, st.no_figures, arm);
+  }
   const std::optional<std::vector<ex::Kind>> kinds = ex::parse_kinds(kind);
   if (!kinds)
     throw CliError::input("unknown experiment '" + kind +
@@ -232,7 +239,9 @@ Command add_experiment_command(CLI::App& app) {
       "The worm-drive paper's experiments on the virtual arm (tracking, holding with the power "
       "off, collisions, repeatability): CSV tables, PNG and SVG figures (gnuplot) and a report "
       "compared with the paper, in --out DIR");
-  cmd->add_option("experiment", st->kind, "circle, hold, collision, repeatability or all")
+  cmd->add_option("experiment", st->kind,
+                  "circle, hold, collision, repeatability or all; with --arm lingxtend: "
+                  "repeatability, tracking, slider, joint-speed or all")
       ->required();
   cmd->add_option("--out", st->out, "Directory for the tables, figures and report.md")
       ->type_name("DIR")

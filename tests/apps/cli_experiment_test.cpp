@@ -76,14 +76,39 @@ TEST(CliExperiment, Errors) {
   TempDir d("errors");
   expect_error(run_tendril({"experiment", "circles", "--out", d.str()}), 100, "invalid_argument", 1,
                {"unknown experiment 'circles'", "repeatability"});
+  // The LingXtend arm has experiments of its own; the worm arm's are not among them.
   expect_error(run_tendril({"experiment", "hold", "--out", d.str(), "--arm", "lingxtend"}), 100,
-               "invalid_argument", 1, {"worm3dof"});
+               "invalid_argument", 1, {"for the lingxtend arm", "tracking"});
   expect_error(run_tendril({"experiment", "hold"}), 100, "invalid_argument", 1, {"--out"});
   // An output "directory" that is a file.
   std::ofstream(d.str() + ".file") << "x";
   expect_error(run_tendril({"experiment", "hold", "--out", d.str() + ".file", "--quick"}), 100,
                "invalid_argument", 1);
   fs::remove(d.str() + ".file");
+}
+
+// The LingXtend experiments through the program: the tracking run's JSON, tables and report.
+TEST(CliExperiment, LingxtendTrackingJsonAndFiles) {
+  TempDir d("lingxtend");
+  const CliRun r = run_tendril({"experiment", "tracking", "--arm", "lingxtend", "--out", d.str(),
+                                "--no-figures", "--json"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json j = r.json();
+  EXPECT_EQ(j["experiment"], "tracking");
+  const double lin = j["tracking"]["linear10_rmse_mm"].get<double>();
+  const double sc = j["tracking"]["scurve_rmse_mm"].get<double>();
+  EXPECT_GT(lin, 0.001);
+  EXPECT_LT(lin, 2.0);
+  EXPECT_GT(sc, 0.001);
+  EXPECT_LT(sc, 2.0);
+  EXPECT_NEAR(j["tracking"]["ratio"].get<double>(), lin / sc, 1e-3 * lin / sc);
+  EXPECT_TRUE(fs::exists(d / "lx_tracking_linear10.csv"));
+  EXPECT_TRUE(fs::exists(d / "lx_tracking_scurve.csv"));
+  const std::string report = read(d / "report.md");
+  EXPECT_EQ(report.rfind("# LingXtend experiments on the virtual arm", 0), 0u);
+  EXPECT_NE(report.find("0.38 mm"), std::string::npos);
+  expect_error(run_tendril({"experiment", "circle", "--arm", "lingxtend", "--out", d.str()}), 100,
+               "invalid_argument", 1, {"unknown experiment 'circle'", "joint-speed"});
 }
 
 }  // namespace

@@ -3,3 +3,6 @@
 tendril_add_test(lingxtend_arm_test
   SOURCES virtual_lingxtend_test.cpp
   LIBS tendril::sim_lingxtend_arm)
+tendril_add_test(lingxtend_experiments_test
+  SOURCES lingxtend_experiments_test.cpp
+  LIBS tendril::lingxtend_experiments)
