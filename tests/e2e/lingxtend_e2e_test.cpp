@@ -228,7 +228,8 @@ TEST(LingxtendEndToEnd, HoldPoseWithBaseUpdatesFromTheHost) {
   ASSERT_TRUE(a.req("stop").ok);
 }
 
-// One bus fault class: tendril-sim injects it at 3 s while a long move runs (or after it).
+// One bus fault class: tendril-sim injects it 1.5 s after it starts serving, while a long move
+// runs (or before or after it: the outcome is the same).
 struct FaultCase {
   const char* name;
   std::vector<std::string> args;
@@ -270,12 +271,12 @@ TEST_P(BusFault, EndsInAStoppedArmWithAnAlarmNamingTheServo) {
 INSTANTIATE_TEST_SUITE_P(
     LingxtendEndToEnd, BusFault,
     ::testing::Values(
-        FaultCase{"SilentServo", {"--silence-servo", "3@3"}, "600 servo_timeout", "theta1"},
-        FaultCase{"ServoFaultWithEmcy", {"--fault-servo", "2@3:4310"}, "601 servo_fault",
+        FaultCase{"SilentServo", {"--silence-servo", "3@1.5"}, "600 servo_timeout", "theta1"},
+        FaultCase{"ServoFaultWithEmcy", {"--fault-servo", "2@1.5:4310"}, "601 servo_fault",
                   "slider 2"},
-        FaultCase{"FrameStorm", {"--storm", "3:500", "--bus", "sim"}, "event alarm 60", ""},
-        FaultCase{"TpdoOfTheWrongLength", {"--bad-pdo", "5@3"}, "603 malformed_frame", "theta3"},
-        FaultCase{"GarbledSlcanLine", {"--garble-slcan", "3"}, "603 malformed_frame", "bus"}),
+        FaultCase{"FrameStorm", {"--storm", "1.5:500", "--bus", "sim"}, "event alarm 60", ""},
+        FaultCase{"TpdoOfTheWrongLength", {"--bad-pdo", "5@1.5"}, "603 malformed_frame", "theta3"},
+        FaultCase{"GarbledSlcanLine", {"--garble-slcan", "1.5"}, "603 malformed_frame", "bus"}),
     [](const ::testing::TestParamInfo<FaultCase>& i) { return std::string(i.param.name); });
 
 TEST(LingxtendEndToEnd, MalformedLinesAreRefusedAndMoveNothing) {
