@@ -36,8 +36,8 @@ enum class FaultKind { Silence, DriveFault, Storm, BadPdo, Garble };
 struct ScheduledFault {
   FaultKind kind;
   u64 at_us;
-  u8 axis = 0;         // 0..5
-  u16 code = 0x4310;   // DriveFault: EMCY code
+  u8 axis = 0;          // 0..5
+  u16 code = 0x4310;    // DriveFault: EMCY code
   u64 duration_us = 0;  // Storm
   bool done = false;
   std::string spec;
@@ -177,7 +177,8 @@ class LingxtendSimDevice : public link::Device {
   u64 arm_time(u64 now_us) const {
     if (!wall_clock_) return t0_us_ + now_us;
     const double wall_us =
-        std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - wall0_).count();
+        std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - wall0_)
+            .count();
     return t0_us_ + static_cast<u64>(wall_us);
   }
   void report() {
@@ -202,9 +203,12 @@ class LingxtendSimDevice : public link::Device {
 int run_lingxtend(const LingxtendSimArgs& a) {
   try {
     std::vector<ScheduledFault> faults;
-    for (const auto& s : a.silence) faults.push_back(parse_servo_at(FaultKind::Silence, s, "--silence-servo"));
-    for (const auto& s : a.fault) faults.push_back(parse_servo_at(FaultKind::DriveFault, s, "--fault-servo"));
-    for (const auto& s : a.bad_pdo) faults.push_back(parse_servo_at(FaultKind::BadPdo, s, "--bad-pdo"));
+    for (const auto& s : a.silence)
+      faults.push_back(parse_servo_at(FaultKind::Silence, s, "--silence-servo"));
+    for (const auto& s : a.fault)
+      faults.push_back(parse_servo_at(FaultKind::DriveFault, s, "--fault-servo"));
+    for (const auto& s : a.bad_pdo)
+      faults.push_back(parse_servo_at(FaultKind::BadPdo, s, "--bad-pdo"));
     for (const auto& s : a.storm) faults.push_back(parse_at(FaultKind::Storm, s));
     for (const auto& s : a.garble) faults.push_back(parse_at(FaultKind::Garble, s));
 
@@ -222,8 +226,8 @@ int run_lingxtend(const LingxtendSimArgs& a) {
     o.loop_hz = a.loop_hz;
     o.sync_period_us = a.sync_us;
     if (a.base_speed_mm_s != 0 || a.base_yaw_rate_deg_s != 0) {
-      o.base = sim::lingxtend::MobileBase::constant_velocity(
-          {}, a.base_speed_mm_s * 1e-3, a.base_yaw_rate_deg_s * M_PI / 180.0);
+      o.base = sim::lingxtend::MobileBase::constant_velocity({}, a.base_speed_mm_s * 1e-3,
+                                                             a.base_yaw_rate_deg_s * M_PI / 180.0);
       o.feed_base = true;
     }
     sim::VirtualLingxtend arm(o);
@@ -257,8 +261,8 @@ int run_lingxtend(const LingxtendSimArgs& a) {
     const auto st = server.stats();
     if (!a.quiet) {
       std::cerr << "tendril-sim: stopped after " << st.now_us / 1000000.0 << " s, " << st.ticks
-                << " ticks, " << st.overruns << " late; " << arm.master().stats().syncs
-                << " syncs" << std::endl;
+                << " ticks, " << st.overruns << " late; " << arm.master().stats().syncs << " syncs"
+                << std::endl;
     }
     return 0;
   } catch (const link::LinkError& e) {

@@ -17,11 +17,11 @@ struct LingxtendSimArgs {
   unsigned tick_hz = 1000;  // DeviceServer ticks per second
   double base_speed_mm_s = 0;
   double base_yaw_rate_deg_s = 0;
-  std::vector<std::string> silence;   // N@T
-  std::vector<std::string> fault;     // N@T[:CODE]
-  std::vector<std::string> storm;     // T[:MS]
-  std::vector<std::string> bad_pdo;   // N@T
-  std::vector<std::string> garble;    // T
+  std::vector<std::string> silence;  // N@T
+  std::vector<std::string> fault;    // N@T[:CODE]
+  std::vector<std::string> storm;    // T[:MS]
+  std::vector<std::string> bad_pdo;  // N@T
+  std::vector<std::string> garble;   // T
 };
 
 // Runs until Ctrl-C or SIGTERM; the process's exit code.

@@ -82,29 +82,39 @@ int main(int argc, char** argv) {
   const char* lxg = "LingXtend (--arm lingxtend)";
   app.add_option("--bus", lx.bus,
                  "servo bus: slcan (the master through an SLCAN pty, default) or sim (in-process)")
-      ->check(CLI::IsMember({"slcan", "sim"}))->group(lxg);
+      ->check(CLI::IsMember({"slcan", "sim"}))
+      ->group(lxg);
   app.add_option("--can-link", lx.can_link_path, "also make a symlink to the servo bus's SLCAN pty")
       ->group(lxg);
   app.add_option("--loop-hz", lx.loop_hz, "controller loop rate (Hz; 60 the paper's, default 1000)")
-      ->check(CLI::Range(20.0, 2000.0))->group(lxg);
+      ->check(CLI::Range(20.0, 2000.0))
+      ->group(lxg);
   app.add_option("--sync-us", lx.sync_us,
                  "SYNC period of the servo bus (us; default 5000 in-process, 16667 over SLCAN)")
-      ->check(CLI::Range(2000u, 100000u))->group(lxg);
-  app.add_option("--base-speed", lx.base_speed_mm_s,
-                 "the mobile base drives ahead at this speed (mm/s); its pose goes to the controller")
-      ->check(CLI::Range(-500.0, 500.0))->group(lxg);
+      ->check(CLI::Range(2000u, 100000u))
+      ->group(lxg);
+  app.add_option(
+         "--base-speed", lx.base_speed_mm_s,
+         "the mobile base drives ahead at this speed (mm/s); its pose goes to the controller")
+      ->check(CLI::Range(-500.0, 500.0))
+      ->group(lxg);
   app.add_option("--base-yaw-rate", lx.base_yaw_rate_deg_s, "... and turns at this rate (deg/s)")
-      ->check(CLI::Range(-90.0, 90.0))->group(lxg);
-  app.add_option("--silence-servo", lx.silence, "servo N (1..6) falls silent at T s: N@T; repeatable")
+      ->check(CLI::Range(-90.0, 90.0))
+      ->group(lxg);
+  app.add_option("--silence-servo", lx.silence,
+                 "servo N (1..6) falls silent at T s: N@T; repeatable")
       ->group(lxg);
   app.add_option("--fault-servo", lx.fault,
                  "servo N faults at T s with EMCY code (hex, default 4310): N@T[:CODE]; repeatable")
       ->group(lxg);
-  app.add_option("--storm", lx.storm, "a foreign node floods the bus at T s for MS ms: T[:MS]; repeatable")
+  app.add_option("--storm", lx.storm,
+                 "a foreign node floods the bus at T s for MS ms: T[:MS]; repeatable")
       ->group(lxg);
-  app.add_option("--bad-pdo", lx.bad_pdo, "a TPDO1 of servo N's id with 3 bytes at T s: N@T; repeatable")
+  app.add_option("--bad-pdo", lx.bad_pdo,
+                 "a TPDO1 of servo N's id with 3 bytes at T s: N@T; repeatable")
       ->group(lxg);
-  app.add_option("--garble-slcan", lx.garble, "the adapter sends a garbled line at T s: T; repeatable")
+  app.add_option("--garble-slcan", lx.garble,
+                 "the adapter sends a garbled line at T s: T; repeatable")
       ->group(lxg);
   CLI11_PARSE(app, argc, argv);
 

@@ -22,8 +22,10 @@ constexpr int k_code_tool_error = 910;
 constexpr double k_target_ratio = 3.0;  // linear10 RMSE over the S-curve's
 
 Json series_json(const lx::RepeatSeries& s) {
-  return Json{{"trials", s.positions.size()},       {"rp_um", json_number(s.iso.rp * 1e6)},
-              {"sd_um", json_number(s.sd_m * 1e6)}, {"range_um", json_number(s.range_m * 1e6)},
+  return Json{{"trials", s.positions.size()},
+              {"rp_um", json_number(s.iso.rp * 1e6)},
+              {"sd_um", json_number(s.sd_m * 1e6)},
+              {"range_um", json_number(s.range_m * 1e6)},
               {"alarm", s.alarm}};
 }
 
@@ -76,7 +78,8 @@ Output run_lingxtend_experiment(const std::string& kind, const std::string& out_
   if (r.tracking) {
     const lx::TrackingResult& x = *r.tracking;
     t.heading("tracking A(300,200,400) -> B(580,200,400) mm, path deviation (paper 0.38 mm)");
-    t.numbers("linear10 RMSE, max", {x.linear10.path.rmse * 1e3, x.linear10.path.max * 1e3}, 3, "mm");
+    t.numbers("linear10 RMSE, max", {x.linear10.path.rmse * 1e3, x.linear10.path.max * 1e3}, 3,
+              "mm");
     t.numbers("scurve RMSE, max", {x.scurve.path.rmse * 1e3, x.scurve.path.max * 1e3}, 3, "mm");
     t.numbers("lateral RMSE linear10, scurve",
               {x.linear10.lateral.rmse * 1e3, x.scurve.lateral.rmse * 1e3}, 3, "mm");
@@ -114,8 +117,10 @@ Output run_lingxtend_experiment(const std::string& kind, const std::string& out_
   if (r.joint_speed) {
     const lx::JointSpeedResult& x = *r.joint_speed;
     t.heading("theta1 0 -> 90 deg");
-    t.numbers("peak, commanded, rms error", {x.peak_speed_rad_s * 57.2957795, x.peak_set_rad_s * 57.2957795,
-                                            x.rms_speed_error_rad_s * 57.2957795}, 2, "deg/s");
+    t.numbers("peak, commanded, rms error",
+              {x.peak_speed_rad_s * 57.2957795, x.peak_set_rad_s * 57.2957795,
+               x.rms_speed_error_rad_s * 57.2957795},
+              2, "deg/s");
     if (!x.alarm.empty()) out.warnings.push_back("joint-speed: " + x.alarm);
     j["joint_speed"] = Json{{"peak_deg_s", json_number(x.peak_speed_rad_s * 57.2957795)},
                             {"commanded_peak_deg_s", json_number(x.peak_set_rad_s * 57.2957795)},

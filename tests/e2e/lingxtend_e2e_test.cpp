@@ -75,7 +75,8 @@ struct Arm {
   }
   static double max_diff(const std::vector<double>& a, const std::vector<double>& b) {
     double d = 0;
-    for (std::size_t i = 0; i < a.size() && i < b.size(); ++i) d = std::fmax(d, std::fabs(a[i] - b[i]));
+    for (std::size_t i = 0; i < a.size() && i < b.size(); ++i)
+      d = std::fmax(d, std::fabs(a[i] - b[i]));
     return d;
   }
 };
@@ -209,7 +210,8 @@ TEST(LingxtendEndToEnd, HoldPoseWithBaseUpdatesFromTheHost) {
   const auto start = std::chrono::steady_clock::now();
   double x = 0;
   while (x < 60) {  // 60 mm along the rail at up to 30 mm/s, as fast as the updates go
-    const double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const double t =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     x = std::fmin(30.0 * t, 60.0);
     char line[64];
     std::snprintf(line, sizeof line, "base %.2f 0 0", x);
@@ -233,8 +235,8 @@ TEST(LingxtendEndToEnd, HoldPoseWithBaseUpdatesFromTheHost) {
 struct FaultCase {
   const char* name;
   std::vector<std::string> args;
-  const char* alarm;      // the alarm's code and name
-  const char* names;      // what the alarm's message must name ("" for the bus)
+  const char* alarm;  // the alarm's code and name
+  const char* names;  // what the alarm's message must name ("" for the bus)
 };
 
 class BusFault : public ::testing::TestWithParam<FaultCase> {};
@@ -272,8 +274,8 @@ INSTANTIATE_TEST_SUITE_P(
     LingxtendEndToEnd, BusFault,
     ::testing::Values(
         FaultCase{"SilentServo", {"--silence-servo", "3@1.5"}, "600 servo_timeout", "theta1"},
-        FaultCase{"ServoFaultWithEmcy", {"--fault-servo", "2@1.5:4310"}, "601 servo_fault",
-                  "slider 2"},
+        FaultCase{
+            "ServoFaultWithEmcy", {"--fault-servo", "2@1.5:4310"}, "601 servo_fault", "slider 2"},
         FaultCase{"FrameStorm", {"--storm", "1.5:500", "--bus", "sim"}, "event alarm 60", ""},
         FaultCase{"TpdoOfTheWrongLength", {"--bad-pdo", "5@1.5"}, "603 malformed_frame", "theta3"},
         FaultCase{"GarbledSlcanLine", {"--garble-slcan", "1.5"}, "603 malformed_frame", "bus"}),
@@ -284,9 +286,9 @@ TEST(LingxtendEndToEnd, MalformedLinesAreRefusedAndMoveNothing) {
   ASSERT_TRUE(a.up());
   ASSERT_EQ(a.state(), "idle");
   const link::StatusFields before = a.settled();
-  for (const char* line : {"move 300 200", "move 300 2x0 400", "joints 1 2 3", "duck 1 2 3",
-                           "fly 1 2 3", "base 1 2", "rotate", "calibrate 1 2", "move 300 200 400*00",
-                           "joints 300 700 nan 90 0 0"}) {
+  for (const char* line :
+       {"move 300 200", "move 300 2x0 400", "joints 1 2 3", "duck 1 2 3", "fly 1 2 3", "base 1 2",
+        "rotate", "calibrate 1 2", "move 300 200 400*00", "joints 300 700 nan 90 0 0"}) {
     const link::Response r = a.req(line);
     EXPECT_FALSE(r.ok) << line << " -> " << r.line;
     EXPECT_EQ(r.line.rfind("error ", 0), 0u) << line << " -> " << r.line;

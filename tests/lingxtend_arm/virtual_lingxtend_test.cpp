@@ -108,14 +108,16 @@ TEST(VirtualLingxtend, MovesTheToolTipToAPoint) {
   VirtualLingxtendOptions o;
   o.calibrated = true;
   VirtualLingxtend arm(o);
-  const Vec3<double> p0 = tendril::lingxtend::forward(arm.controller().model(), true_inputs(arm)).p_m;
+  const Vec3<double> p0 =
+      tendril::lingxtend::forward(arm.controller().model(), true_inputs(arm)).p_m;
   char line[96];
   std::snprintf(line, sizeof line, "move %.1f %.1f %.1f", p0[0] * 1e3 + 60, p0[1] * 1e3,
                 p0[2] * 1e3 - 40);
   ASSERT_EQ(reply(arm, line), "ok");
   ASSERT_TRUE(run_until_idle(arm, 20.0));
   arm.run_for(2.0);
-  const Vec3<double> p = tendril::lingxtend::forward(arm.controller().model(), true_inputs(arm)).p_m;
+  const Vec3<double> p =
+      tendril::lingxtend::forward(arm.controller().model(), true_inputs(arm)).p_m;
   EXPECT_NEAR(p[0], p0[0] + 0.060, 0.001);
   EXPECT_NEAR(p[1], p0[1], 0.001);
   EXPECT_NEAR(p[2], p0[2] - 0.040, 0.001);

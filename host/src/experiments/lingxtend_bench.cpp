@@ -97,7 +97,9 @@ std::array<double, 6> LxBench::true_inputs() {
   return q;
 }
 
-Vec3d LxBench::true_tip() { return tip_of(arm_.controller().model(), true_inputs()); }
+Vec3d LxBench::true_tip() {
+  return tip_of(arm_.controller().model(), true_inputs());
+}
 
 std::array<double, 6> LxBench::mean_inputs(double s) {
   std::array<double, 6> sum{};
@@ -111,6 +113,8 @@ std::array<double, 6> LxBench::mean_inputs(double s) {
   return sum;
 }
 
-Vec3d LxBench::mean_tip(double s) { return tip_of(arm_.controller().model(), mean_inputs(s)); }
+Vec3d LxBench::mean_tip(double s) {
+  return tip_of(arm_.controller().model(), mean_inputs(s));
+}
 
 }  // namespace tendril::host::experiments::lx

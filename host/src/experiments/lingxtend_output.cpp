@@ -56,9 +56,13 @@ void write_samples(const fs::path& path, const std::vector<Sample>& rec, double 
   w.close();
 }
 
-double t0_of(const std::vector<Sample>& r) { return r.empty() ? 0 : r.front().t_s; }
+double t0_of(const std::vector<Sample>& r) {
+  return r.empty() ? 0 : r.front().t_s;
+}
 
-std::string col(const std::string& n) { return "(column(\"" + n + "\"))"; }
+std::string col(const std::string& n) {
+  return "(column(\"" + n + "\"))";
+}
 
 void repeatability_files(const RepeatabilityResult& r, const fs::path& dir, bool figures,
                          std::vector<std::string>& files) {
@@ -76,19 +80,22 @@ void repeatability_files(const RepeatabilityResult& r, const fs::path& dir, bool
   w.close();
   files.push_back("lx_repeatability.csv");
   if (!figures) return;
-  std::string b = "set multiplot layout 1,3 title 'LingXtend repeatability: deviation from the mean, " +
-                  std::to_string(r.trials) + " trials at 150 mm/s'\n";
+  std::string b =
+      "set multiplot layout 1,3 title 'LingXtend repeatability: deviation from the mean, " +
+      std::to_string(r.trials) + " trials at 150 mm/s'\n";
   b += "set key off\nset xlabel 'trial'\nset ylabel 'um'\n";
   int idx = 0;
   for (const RepeatSeries* s : {&r.slider1, &r.slider2, &r.end}) {
     const std::string what = idx < 2 ? "6" : "7";  // deviation_um, distance_um
-    b += "set title " + gp_string(s->name + ": RP " + text::fixed(s->iso.rp * 1e6, 1) + " um") + "\n";
+    b += "set title " + gp_string(s->name + ": RP " + text::fixed(s->iso.rp * 1e6, 1) + " um") +
+         "\n";
     b += "plot 'lx_repeatability.csv' using (strcol(1) eq " + gp_string(s->name) +
          " ? $2 : NaN):" + what + " with linespoints pt 7 lc rgb '#1f77b4' notitle\n";
     ++idx;
   }
   b += "unset multiplot\n";
-  for (const std::string& f : render_figure(dir, "lx_repeatability", 1500, 450, b)) files.push_back(f);
+  for (const std::string& f : render_figure(dir, "lx_repeatability", 1500, 450, b))
+    files.push_back(f);
 }
 
 void tracking_files(const TrackingResult& r, const fs::path& dir, bool figures,
@@ -99,20 +106,26 @@ void tracking_files(const TrackingResult& r, const fs::path& dir, bool figures,
     files.push_back(name);
   }
   if (!figures) return;
-  std::string b = "set multiplot layout 2,1 title 'LingXtend tracking A(300,200,400) -> B(580,200,400) mm'\n";
+  std::string b =
+      "set multiplot layout 2,1 title 'LingXtend tracking A(300,200,400) -> B(580,200,400) mm'\n";
   b += "set xlabel 'x (mm)'\nset ylabel 'deviation from the line A-B (mm)'\nset key below\n";
   b += "set title 'the path: distance of the true tip from the planned line'\n";
   b += "plot 'lx_tracking_linear10.csv' using " + col("tip_true_x_mm") + ":" + col("deviation_mm") +
        " with lines lw 1.5 lc rgb '#d62728' title " +
-       gp_string("paper's 10 linear points, path RMSE " + text::fixed(r.linear10.path.rmse * 1e3, 3) + " mm") +
+       gp_string("paper's 10 linear points, path RMSE " +
+                 text::fixed(r.linear10.path.rmse * 1e3, 3) + " mm") +
        ", 'lx_tracking_scurve.csv' using " + col("tip_true_x_mm") + ":" + col("deviation_mm") +
        " with lines lw 1.5 lc rgb '#1f77b4' title " +
-       gp_string("continuous S-curve, path RMSE " + text::fixed(r.scurve.path.rmse * 1e3, 3) + " mm") + "\n";
+       gp_string("continuous S-curve, path RMSE " + text::fixed(r.scurve.path.rmse * 1e3, 3) +
+                 " mm") +
+       "\n";
   b += "set title 'planned and actual x over time'\nset xlabel 't (s)'\nset ylabel 'x (mm)'\n";
   b += "plot 'lx_tracking_linear10.csv' using 1:" + col("tip_set_x_mm") +
        " with lines dt 2 lc rgb '#999999' title 'planned (linear10)', '' using 1:" +
-       col("tip_true_x_mm") + " with lines lc rgb '#d62728' title 'actual (linear10)', "
-       "'lx_tracking_scurve.csv' using 1:" + col("tip_set_x_mm") +
+       col("tip_true_x_mm") +
+       " with lines lc rgb '#d62728' title 'actual (linear10)', "
+       "'lx_tracking_scurve.csv' using 1:" +
+       col("tip_set_x_mm") +
        " with lines dt 2 lc rgb '#555555' title 'planned (scurve)', '' using 1:" +
        col("tip_true_x_mm") + " with lines lc rgb '#1f77b4' title 'actual (scurve)'\n";
   b += "unset multiplot\n";
@@ -124,7 +137,9 @@ void slider_files(const SliderResult& r, const fs::path& dir, bool figures,
   write_samples(dir / "lx_slider.csv", r.records, t0_of(r.records), nullptr);
   files.push_back("lx_slider.csv");
   if (!figures) return;
-  std::string b = "set multiplot layout 2,1 title 'LingXtend sliders: 300 mm steps at 750 mm/s, segmented PID (cf. Fig. 18a)'\n";
+  std::string b =
+      "set multiplot layout 2,1 title 'LingXtend sliders: 300 mm steps at 750 mm/s, segmented PID "
+      "(cf. Fig. 18a)'\n";
   b += "set xlabel 't (s)'\nset key below\nset ylabel 'speed (mm/s)'\n";
   b += "plot 'lx_slider.csv' using 1:" + col("s1_true_rate_mm_s") +
        " with lines lc rgb '#1f77b4' title 'slider 1', '' using 1:" + col("s2_true_rate_mm_s") +
@@ -145,15 +160,21 @@ void joint_files(const JointSpeedResult& r, const fs::path& dir, bool figures,
   if (!figures) return;
   std::string b = "set title 'LingXtend theta1: speed against angle, 0 -> 90 deg (cf. Fig. 18b)'\n";
   b += "set xlabel 'theta1 (deg)'\nset ylabel 'deg/s'\nset key below\n";
-  b += "plot 'lx_joint_speed.csv' using " + col("th1_set_pos_deg") + ":" + col("th1_set_rate_deg_s") +
+  b += "plot 'lx_joint_speed.csv' using " + col("th1_set_pos_deg") + ":" +
+       col("th1_set_rate_deg_s") +
        " with lines dt 2 lw 2 lc rgb '#999999' title 'commanded', '' using " +
        col("th1_true_pos_deg") + ":" + col("th1_true_rate_deg_s") +
        " with lines lc rgb '#1f77b4' title 'measured (joint output)'\n";
-  for (const std::string& f : render_figure(dir, "lx_joint_speed", 1000, 600, b)) files.push_back(f);
+  for (const std::string& f : render_figure(dir, "lx_joint_speed", 1000, 600, b))
+    files.push_back(f);
 }
 
-std::string um(double m) { return text::fixed(m * 1e6, 1) + " µm"; }
-std::string mm(double m, int d = 3) { return text::fixed(m * 1e3, d) + " mm"; }
+std::string um(double m) {
+  return text::fixed(m * 1e6, 1) + " µm";
+}
+std::string mm(double m, int d = 3) {
+  return text::fixed(m * 1e3, d) + " mm";
+}
 
 std::string report(const Results& r, const RunOptions& o) {
   std::string s = "# LingXtend experiments on the virtual arm\n\n";
@@ -168,7 +189,8 @@ std::string report(const Results& r, const RunOptions& o) {
     s += "## Repeatability (IV.B)\n\n" + std::to_string(x.trials) +
          " returns at 150 mm/s to one point per series, the true position averaged over 50 ms "
          "1.5 s after the motion's end. ISO 9283 RP = l̄ + 3 S_l; sd and range of the reached "
-         "positions beside it.\n\n| series | paper | RP | sd | range | trials |\n|---|---|---|---|---|---|\n";
+         "positions beside it.\n\n| series | paper | RP | sd | range | trials "
+         "|\n|---|---|---|---|---|---|\n";
     const char* paper[3] = {"17 µm", "30 µm", "109 µm"};
     int i = 0;
     for (const RepeatSeries* e : {&x.slider1, &x.slider2, &x.end}) {
@@ -188,23 +210,23 @@ std::string report(const Results& r, const RunOptions& o) {
          "arrival max | time |\n|---|---|---|---|---|---|---|\n";
     s += "| 10 linear points (the paper's) | 0.38 mm | " + mm(t.linear10.path.rmse) + " | " +
          mm(t.linear10.path.max) + " | " + mm(t.linear10.lateral.rmse) + " | " +
-         mm(t.linear10.arrival.max) + " | " +
-         text::fixed(t.linear10.duration_s, 2) + " s |\n";
+         mm(t.linear10.arrival.max) + " | " + text::fixed(t.linear10.duration_s, 2) + " s |\n";
     s += "| continuous S-curve (ours) | — | " + mm(t.scurve.path.rmse) + " | " +
          mm(t.scurve.path.max) + " | " + mm(t.scurve.lateral.rmse) + " | " +
-         mm(t.scurve.arrival.max) + " | " +
-         text::fixed(t.scurve.duration_s, 2) + " s |\n\n";
+         mm(t.scurve.arrival.max) + " | " + text::fixed(t.scurve.duration_s, 2) + " s |\n\n";
     s += "Ratio linear10 / S-curve: " + text::fixed(t.ratio(), 2) + " (target ≥ 3).\n\n";
   }
   if (r.slider) {
     const SliderResult& x = *r.slider;
-    s += "## Slider response (Fig. 18a)\n\nBoth sliders 300 mm at the default speed (speed_pct 50, 750 mm/s).\n\n"
-         "| slider | peak speed | within 1 mm after | overshoot | within 0.1 mm after | final error |\n"
+    s += "## Slider response (Fig. 18a)\n\nBoth sliders 300 mm at the default speed (speed_pct 50, "
+         "750 mm/s).\n\n"
+         "| slider | peak speed | within 1 mm after | overshoot | within 0.1 mm after | final "
+         "error |\n"
          "|---|---|---|---|---|---|\n";
     int i = 1;
     for (const SliderStep* e : {&x.s1, &x.s2}) {
-      s += "| " + std::to_string(i++) + " | " + text::fixed(e->peak_speed_m_s * 1e3, 0) + " mm/s | " +
-           text::fixed(e->reach_s, 3) + " s | " + mm(e->overshoot_m) + " | " +
+      s += "| " + std::to_string(i++) + " | " + text::fixed(e->peak_speed_m_s * 1e3, 0) +
+           " mm/s | " + text::fixed(e->reach_s, 3) + " s | " + mm(e->overshoot_m) + " | " +
            text::fixed(e->settle_s, 3) + " s | " + mm(e->final_error_m) + " |\n";
     }
     s += "\n";

@@ -34,8 +34,9 @@ void finish_series(RepeatSeries& s, bool one_d) {
     std::vector<double> x;
     for (const Vec3d& p : s.positions) x.push_back(p[0]);
     s.sd_m = sd_of(x);
-    s.range_m = x.empty() ? 0 : *std::max_element(x.begin(), x.end()) -
-                                    *std::min_element(x.begin(), x.end());
+    s.range_m = x.empty()
+                    ? 0
+                    : *std::max_element(x.begin(), x.end()) - *std::min_element(x.begin(), x.end());
   } else {
     s.sd_m = s.iso.sd_distance;
     s.range_m = s.iso.distances.empty()
@@ -53,17 +54,21 @@ std::string sliders_at(double s1_mm, double s2_mm) {
 
 const char* kind_name(Kind k) {
   switch (k) {
-    case Kind::Repeatability: return "repeatability";
-    case Kind::Tracking: return "tracking";
-    case Kind::Slider: return "slider";
-    case Kind::JointSpeed: return "joint-speed";
+    case Kind::Repeatability:
+      return "repeatability";
+    case Kind::Tracking:
+      return "tracking";
+    case Kind::Slider:
+      return "slider";
+    case Kind::JointSpeed:
+      return "joint-speed";
   }
   return "?";
 }
 
 std::optional<std::vector<Kind>> parse_kinds(std::string_view name) {
-  if (name == "all") return std::vector<Kind>{Kind::Repeatability, Kind::Tracking, Kind::Slider,
-                                              Kind::JointSpeed};
+  if (name == "all")
+    return std::vector<Kind>{Kind::Repeatability, Kind::Tracking, Kind::Slider, Kind::JointSpeed};
   for (Kind k : {Kind::Repeatability, Kind::Tracking, Kind::Slider, Kind::JointSpeed}) {
     if (name == kind_name(k)) return std::vector<Kind>{k};
   }

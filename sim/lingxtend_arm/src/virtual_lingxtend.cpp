@@ -14,7 +14,9 @@ namespace tendril::sim {
 
 namespace {
 // The controller takes a wrapping 32-bit microsecond clock.
-u32 wrap_us(u64 t_us) { return static_cast<u32>(t_us & 0xffffffffu); }
+u32 wrap_us(u64 t_us) {
+  return static_cast<u32>(t_us & 0xffffffffu);
+}
 
 protocol::lx::Request<double> request(protocol::lx::Verb v) {
   protocol::lx::Request<double> r{};
@@ -39,8 +41,7 @@ void VirtualLingxtend::Sink::write(const char* s, usize n) {
   }
 }
 
-VirtualLingxtend::VirtualLingxtend(VirtualLingxtendOptions options)
-    : options_(std::move(options)) {
+VirtualLingxtend::VirtualLingxtend(VirtualLingxtendOptions options) : options_(std::move(options)) {
   std::array<lingxtend::ServoParams, 6> servos = options_.servos;
   for (std::size_t i = 0; i < 6; ++i) servos[i].initial_position = options_.power_up[i];
   lingxtend::BusConfig bc;
@@ -94,8 +95,10 @@ VirtualLingxtend::VirtualLingxtend(VirtualLingxtendOptions options)
   // The drives enable one CiA 402 step per sync: wait for all of them, so that the arm is
   // ready for commands when the constructor returns.
   if (!settle_until([this] { return all_enabled(); }, 2.0)) {
-    throw std::runtime_error("virtual LingXtend: the drives did not all reach operation enabled "
-                             "within 2 s of bring-up on " + can_bus_->name());
+    throw std::runtime_error(
+        "virtual LingXtend: the drives did not all reach operation enabled "
+        "within 2 s of bring-up on " +
+        can_bus_->name());
   }
   settle_until([] { return false; }, 0.02);  // the controller reads the enabled statuswords
   if (options_.calibrated) {
@@ -123,8 +126,8 @@ bool VirtualLingxtend::settle_until(const std::function<bool()>& done, double ma
   while (now_us_ < end_us) {
     if (done()) return true;
     std::this_thread::sleep_for(std::chrono::microseconds(500));
-    const double dt_us = std::chrono::duration<double, std::micro>(
-                             std::chrono::steady_clock::now() - wall0).count();
+    const double dt_us =
+        std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - wall0).count();
     advance_to(t0 + static_cast<u64>(dt_us));
   }
   return done();
@@ -202,7 +205,8 @@ void VirtualLingxtend::cycle() {
 }
 
 void VirtualLingxtend::advance_to(u64 now_us) {
-  if (options_.bus_path == LxBusPath::SlcanPty && next_cycle_us_ + 2 * controller_->loop_period_us() <= now_us) {
+  if (options_.bus_path == LxBusPath::SlcanPty &&
+      next_cycle_us_ + 2 * controller_->loop_period_us() <= now_us) {
     // Late (the process was not scheduled): a real-time loop runs its next cycle now, it does
     // not race through the missed ones; the bus on the wall clock would see their SYNCs in a
     // burst and the drives' answers to none of them.
@@ -241,8 +245,8 @@ lingxtend::BasePose VirtualLingxtend::base_pose() const {
 }
 
 Vec3<double> VirtualLingxtend::world_tip() const {
-  const Vec3<double> p = ::tendril::lingxtend::forward(controller_->model(),
-                                                       controller_->measured()).p_m;
+  const Vec3<double> p =
+      ::tendril::lingxtend::forward(controller_->model(), controller_->measured()).p_m;
   const lingxtend::PlanePoint w = lingxtend::base_to_world(base_pose(), {p[0], p[1]});
   return Vec3<double>{{w.x_m, w.y_m, p[2]}};
 }

@@ -43,12 +43,12 @@ struct Sample {
 
 // One repeatability series: the reached positions and their spread.
 struct RepeatSeries {
-  std::string name;                  // "slider 1", "slider 2", "end"
-  std::vector<Vec3d> positions;      // true positions reached (m; a slider: x only)
-  Repeatability iso;                 // ISO 9283 RP = l-bar + 3 S_l
-  double sd_m = 0;                   // sample standard deviation of the distances' axis (1-D)
-  double range_m = 0;                // largest minus smallest (1-D, or largest distance x 2)
-  std::string alarm;                 // why the series stopped early, "" when complete
+  std::string name;              // "slider 1", "slider 2", "end"
+  std::vector<Vec3d> positions;  // true positions reached (m; a slider: x only)
+  Repeatability iso;             // ISO 9283 RP = l-bar + 3 S_l
+  double sd_m = 0;               // sample standard deviation of the distances' axis (1-D)
+  double range_m = 0;            // largest minus smallest (1-D, or largest distance x 2)
+  std::string alarm;             // why the series stopped early, "" when complete
 };
 
 struct RepeatabilityResult {
@@ -58,8 +58,8 @@ struct RepeatabilityResult {
 };
 
 struct TrackingRun {
-  std::string mode;  // "linear10" (the paper's) or "scurve" (ours)
-  std::vector<Sample> records;  // the motion, from the command to its end
+  std::string mode;                 // "linear10" (the paper's) or "scurve" (ours)
+  std::vector<Sample> records;      // the motion, from the command to its end
   std::vector<double> deviation_m;  // each record's true tip distance to the segment A-B
   ErrorStats path;     // RMSE and max of deviation_m while the motion runs (state Moving)
   ErrorStats lateral;  // while it runs, the distance to the line through A and B (running
@@ -78,10 +78,10 @@ struct TrackingResult {
 struct SliderStep {
   double start_m = 0, target_m = 0;
   double peak_speed_m_s = 0;
-  double reach_s = 0;         // first time within 1 mm of the target, from the command
-  double overshoot_m = 0;     // furthest past the target
-  double settle_s = 0;        // from the command until it stays within 0.1 mm
-  double final_error_m = 0;   // at the end of the record
+  double reach_s = 0;        // first time within 1 mm of the target, from the command
+  double overshoot_m = 0;    // furthest past the target
+  double settle_s = 0;       // from the command until it stays within 0.1 mm
+  double final_error_m = 0;  // at the end of the record
 };
 
 struct SliderResult {

@@ -62,7 +62,7 @@ enum class LxBusPath {
 
 struct VirtualLingxtendOptions {
   LxBusPath bus_path = LxBusPath::Simulated;
-  std::string slcan_link;  // SlcanPty: a symlink to the adapter's pty ("" none)
+  std::string slcan_link;             // SlcanPty: a symlink to the adapter's pty ("" none)
   std::uint32_t bitrate = 1'000'000;  // bit/s
   // The master's sync period (us); 0 picks 5 ms in-process (the shortest a 1 Mbit/s bus
   // carries with margin, docs/servo_bus.md) and the paper's 1/60 s through the pty, where a
@@ -80,7 +80,7 @@ struct VirtualLingxtendOptions {
   bool calibrated = false;  // start calibrated (`calibrate` at the power-up pose)
   double loop_hz = 0;       // the controller's loop rate (0: its default, 1000 Hz)
   lingxtend::MobileBase base{};
-  bool feed_base = false;            // send the base's pose to the controller
+  bool feed_base = false;                // send the base's pose to the controller
   std::uint32_t base_update_us = 20000;  // how often (us)
   std::chrono::milliseconds bring_up_timeout{500};
   std::size_t max_output = 1 << 20;  // bytes of output held for a reader (older lines dropped)
