@@ -80,22 +80,27 @@ Output run_lingxtend_experiment(const std::string& kind, const std::string& out_
     t.heading("tracking A(300,200,400) -> B(580,200,400) mm, path deviation (paper 0.38 mm)");
     t.numbers("linear10 RMSE, max", {x.linear10.path.rmse * 1e3, x.linear10.path.max * 1e3}, 3,
               "mm");
+    t.numbers("linear10 at 60 Hz RMSE, max", {x.paper60.path.rmse * 1e3, x.paper60.path.max * 1e3},
+              3, "mm");
     t.numbers("scurve RMSE, max", {x.scurve.path.rmse * 1e3, x.scurve.path.max * 1e3}, 3, "mm");
     t.numbers("lateral RMSE linear10, scurve",
               {x.linear10.lateral.rmse * 1e3, x.scurve.lateral.rmse * 1e3}, 3, "mm");
-    t.numbers("ratio", {x.ratio()}, 2, "");
+    t.numbers("ratio (same loop, paper's 60 Hz)", {x.ratio(), x.paper_ratio()}, 2, "");
     if (x.ratio() < k_target_ratio)
-      out.warnings.push_back("tracking: the S-curve's RMSE is " + std::to_string(x.ratio()) +
+      out.warnings.push_back("tracking: on the same 1 kHz loop the S-curve's path RMSE is " +
+                             std::to_string(x.ratio()) +
                              " times lower than the 10 points', below the target 3");
-    for (const lx::TrackingRun* run : {&x.linear10, &x.scurve})
-      if (!run->alarm.empty()) out.warnings.push_back("tracking " + run->mode + ": " + run->alarm);
+    for (const lx::TrackingRun* run : {&x.linear10, &x.scurve, &x.paper60})
+      if (!run->alarm.empty()) out.warnings.push_back("tracking " + run->name + ": " + run->alarm);
     j["tracking"] = Json{{"linear10_rmse_mm", json_number(x.linear10.path.rmse * 1e3)},
                          {"linear10_max_mm", json_number(x.linear10.path.max * 1e3)},
                          {"linear10_lateral_rmse_mm", json_number(x.linear10.lateral.rmse * 1e3)},
+                         {"linear10_60hz_rmse_mm", json_number(x.paper60.path.rmse * 1e3)},
                          {"scurve_rmse_mm", json_number(x.scurve.path.rmse * 1e3)},
                          {"scurve_lateral_rmse_mm", json_number(x.scurve.lateral.rmse * 1e3)},
                          {"scurve_max_mm", json_number(x.scurve.path.max * 1e3)},
-                         {"ratio", json_number(x.ratio())}};
+                         {"ratio", json_number(x.ratio())},
+                         {"paper_ratio", json_number(x.paper_ratio())}};
   }
   if (r.slider) {
     const lx::SliderResult& x = *r.slider;

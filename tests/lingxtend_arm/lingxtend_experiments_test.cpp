@@ -27,9 +27,10 @@ TEST(LxExperiments, DistanceToASegment) {
 
 TEST(LxExperiments, TrackingRmseIsThePathDeviationOfTheRecordedTip) {
   const TrackingResult r = run_tracking();
-  for (const TrackingRun* run : {&r.linear10, &r.scurve}) {
-    ASSERT_EQ(run->alarm, "") << run->mode;
-    ASSERT_GT(run->records.size(), 500u) << run->mode;
+  for (const TrackingRun* run : {&r.linear10, &r.scurve, &r.paper60}) {
+    ASSERT_EQ(run->alarm, "") << run->name;
+    ASSERT_GT(static_cast<double>(run->records.size()), run->loop_hz)
+        << run->name;  // over a second
     double se = 0;
     std::size_t n = 0;
     for (const Sample& s : run->records) {
@@ -38,17 +39,17 @@ TEST(LxExperiments, TrackingRmseIsThePathDeviationOfTheRecordedTip) {
       se += d * d;
       ++n;
     }
-    ASSERT_GT(n, 500u);
+    ASSERT_GT(static_cast<double>(n), run->loop_hz);
     const double rmse = std::sqrt(se / static_cast<double>(n));
-    EXPECT_NEAR(run->path.rmse, rmse, 1e-12) << run->mode;
+    EXPECT_NEAR(run->path.rmse, rmse, 1e-12) << run->name;
     EXPECT_EQ(run->path.samples + run->arrival.samples, run->records.size());
     // The tip ends at B.
     const Vec3d& end = run->records.back().tip_true;
-    EXPECT_LT(distance(end, r.b), 0.001) << run->mode;
+    EXPECT_LT(distance(end, r.b), 0.001) << run->name;
     // Sub-millimetre, above the encoders' resolution.
-    EXPECT_GT(run->path.rmse, 1e-6) << run->mode;
-    EXPECT_LT(run->path.rmse, 2e-3) << run->mode;
-    std::printf("tracking %s: path RMSE %.4f mm, max %.4f mm, %.2f s\n", run->mode.c_str(),
+    EXPECT_GT(run->path.rmse, 1e-6) << run->name;
+    EXPECT_LT(run->path.rmse, 2e-3) << run->name;
+    std::printf("tracking %s: path RMSE %.4f mm, max %.4f mm, %.2f s\n", run->name.c_str(),
                 run->path.rmse * 1e3, run->path.max * 1e3, run->duration_s);
   }
 }

@@ -10,8 +10,10 @@ namespace tendril::host::experiments::lx {
 
 namespace {
 
-sim::VirtualLingxtendOptions bench_options() {
+sim::VirtualLingxtendOptions bench_options(double loop_hz, std::uint32_t sync_us) {
   sim::VirtualLingxtendOptions o;
+  o.loop_hz = loop_hz;
+  o.sync_period_us = sync_us;
   o.bus_path = sim::LxBusPath::Simulated;
   o.calibrated = true;
   o.max_output = 1 << 16;
@@ -37,7 +39,7 @@ std::string last_final(const std::string& out) {
 
 }  // namespace
 
-LxBench::LxBench() : arm_(bench_options()) {
+LxBench::LxBench(double loop_hz, std::uint32_t sync_us) : arm_(bench_options(loop_hz, sync_us)) {
   arm_.on_cycle([this](const sim::LxCycleView& v) { on_cycle(v); });
 }
 

@@ -3,6 +3,7 @@
 // control cycle from the simulated axes (the truth) and the controller (its view).
 #pragma once
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -14,7 +15,9 @@ namespace tendril::host::experiments::lx {
 
 class LxBench {
  public:
-  LxBench();
+  // The controller at `loop_hz` (0: its default, 1 kHz) and the master's SYNC every
+  // `sync_us` (0: 5 ms).
+  explicit LxBench(double loop_hz = 0, std::uint32_t sync_us = 0);
 
   // Sends `line` and runs until its final reply; the reply.
   std::string send(const std::string& line);

@@ -100,8 +100,8 @@ void repeatability_files(const RepeatabilityResult& r, const fs::path& dir, bool
 
 void tracking_files(const TrackingResult& r, const fs::path& dir, bool figures,
                     std::vector<std::string>& files) {
-  for (const TrackingRun* run : {&r.linear10, &r.scurve}) {
-    const std::string name = "lx_tracking_" + run->mode + ".csv";
+  for (const TrackingRun* run : {&r.linear10, &r.scurve, &r.paper60}) {
+    const std::string name = "lx_tracking_" + run->name + ".csv";
     write_samples(dir / name, run->records, t0_of(run->records), &run->deviation_m);
     files.push_back(name);
   }
@@ -208,13 +208,20 @@ std::string report(const Results& r, const RunOptions& o) {
          "arrival (the 0.5 s after) apart; lateral: the distance to the line through A and B, "
          "blind to running past B.\n\n| method | paper | path RMSE | max | lateral RMSE | "
          "arrival max | time |\n|---|---|---|---|---|---|---|\n";
-    s += "| 10 linear points (the paper's) | 0.38 mm | " + mm(t.linear10.path.rmse) + " | " +
-         mm(t.linear10.path.max) + " | " + mm(t.linear10.lateral.rmse) + " | " +
-         mm(t.linear10.arrival.max) + " | " + text::fixed(t.linear10.duration_s, 2) + " s |\n";
-    s += "| continuous S-curve (ours) | — | " + mm(t.scurve.path.rmse) + " | " +
+    s += "| 10 linear points (the paper's method) at 1 kHz | 0.38 mm | " +
+         mm(t.linear10.path.rmse) + " | " + mm(t.linear10.path.max) + " | " +
+         mm(t.linear10.lateral.rmse) + " | " + mm(t.linear10.arrival.max) + " | " +
+         text::fixed(t.linear10.duration_s, 2) + " s |\n";
+    s += "| 10 linear points at 60 Hz, 1/60 s SYNC (the paper's loop) | 0.38 mm | " +
+         mm(t.paper60.path.rmse) + " | " + mm(t.paper60.path.max) + " | " +
+         mm(t.paper60.lateral.rmse) + " | " + mm(t.paper60.arrival.max) + " | " +
+         text::fixed(t.paper60.duration_s, 2) + " s |\n";
+    s += "| continuous S-curve (ours) at 1 kHz | — | " + mm(t.scurve.path.rmse) + " | " +
          mm(t.scurve.path.max) + " | " + mm(t.scurve.lateral.rmse) + " | " +
          mm(t.scurve.arrival.max) + " | " + text::fixed(t.scurve.duration_s, 2) + " s |\n\n";
-    s += "Ratio linear10 / S-curve: " + text::fixed(t.ratio(), 2) + " (target ≥ 3).\n\n";
+    s += "Ratio of the paper's method's path RMSE to ours: " + text::fixed(t.ratio(), 2) +
+         " on the same 1 kHz loop, " + text::fixed(t.paper_ratio(), 2) +
+         " with the paper's 60 Hz loop (target ≥ 3).\n\n";
   }
   if (r.slider) {
     const SliderResult& x = *r.slider;

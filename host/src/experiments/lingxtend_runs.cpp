@@ -129,9 +129,12 @@ RepeatabilityResult run_repeatability(int trials, bool quick) {
 
 namespace {
 
-TrackingRun track(LxBench& b, const TrackingResult& r, const std::string& mode) {
+TrackingRun track(LxBench& b, const TrackingResult& r, const std::string& mode,
+                  const std::string& name, double loop_hz) {
   TrackingRun run;
   run.mode = mode;
+  run.name = name;
+  run.loop_hz = loop_hz;
   const std::string to_a = fmt("move %.1f %.1f %.1f", r.a[0] * 1e3, r.a[1] * 1e3, r.a[2] * 1e3);
   b.must(to_a);
   run.alarm = b.run_until_done(30);
@@ -168,8 +171,10 @@ TrackingRun track(LxBench& b, const TrackingResult& r, const std::string& mode) 
 TrackingResult run_tracking() {
   TrackingResult r;
   LxBench b;
-  r.linear10 = track(b, r, "linear10");
-  r.scurve = track(b, r, "scurve");
+  r.linear10 = track(b, r, "linear10", "linear10", 1000);
+  r.scurve = track(b, r, "scurve", "scurve", 1000);
+  LxBench paper(60, 16667);
+  r.paper60 = track(paper, r, "linear10", "linear10_60hz", 60);
   return r;
 }
 

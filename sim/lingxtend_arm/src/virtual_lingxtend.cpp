@@ -100,7 +100,10 @@ VirtualLingxtend::VirtualLingxtend(VirtualLingxtendOptions options) : options_(s
         "within 2 s of bring-up on " +
         can_bus_->name());
   }
-  settle_until([] { return false; }, 0.02);  // the controller reads the enabled statuswords
+  // The controller reads the enabled statuswords: the next TPDOs, the next cycles.
+  settle_until([] { return false; },
+               3e-6 * (static_cast<double>(master_->config().sync_period.count()) +
+                       static_cast<double>(controller_->loop_period_us())));
   if (options_.calibrated) {
     const protocol::Reply<double> reply =
         controller_->handle(request(protocol::lx::Verb::Calibrate), wrap_us(now_us_));

@@ -6,7 +6,8 @@
 //   repeatability  IV.B: 20 returns at 150 mm/s to one point of slider 1, slider 2 and the
 //                  arm's end, the true positions' spread (the dial indicator's view)
 //   tracking       IV.C: A (300, 200, 400) -> B (580, 200, 400) mm, the paper's 10 linear
-//                  interpolation points and our continuous S-curve, path deviation RMSE
+//                  interpolation points (at 1 kHz, and at the paper's 60 Hz) and our
+//                  continuous S-curve, path deviation RMSE
 //   slider         Fig. 18(a): both sliders' step response under the segmented PID
 //   joint-speed    Fig. 18(b): theta1's speed against its angle on a 90 deg S-curve
 //
@@ -59,6 +60,8 @@ struct RepeatabilityResult {
 
 struct TrackingRun {
   std::string mode;                 // "linear10" (the paper's) or "scurve" (ours)
+  std::string name;                 // its table's name: "linear10", "scurve", "linear10_60hz"
+  double loop_hz = 1000;            // the controller's loop rate
   std::vector<Sample> records;      // the motion, from the command to its end
   std::vector<double> deviation_m;  // each record's true tip distance to the segment A-B
   ErrorStats path;     // RMSE and max of deviation_m while the motion runs (state Moving)
@@ -71,8 +74,13 @@ struct TrackingRun {
 
 struct TrackingResult {
   Vec3d a{{0.300, 0.200, 0.400}}, b{{0.580, 0.200, 0.400}};
-  TrackingRun linear10, scurve;
+  TrackingRun linear10, scurve;  // at 1 kHz, 5 ms SYNC
+  TrackingRun paper60;           // linear10 at 60 Hz with a 1/60 s SYNC: the paper's loop too
+  // The paper's method's path RMSE over ours: on the same 1 kHz loop, and at its own 60 Hz.
   double ratio() const { return scurve.path.rmse > 0 ? linear10.path.rmse / scurve.path.rmse : 0; }
+  double paper_ratio() const {
+    return scurve.path.rmse > 0 ? paper60.path.rmse / scurve.path.rmse : 0;
+  }
 };
 
 struct SliderStep {
