@@ -112,12 +112,16 @@ void tracking_files(const TrackingResult& r, const fs::path& dir, bool figures,
   b += "set title 'the path: distance of the true tip from the planned line'\n";
   b += "plot 'lx_tracking_linear10.csv' using " + col("tip_true_x_mm") + ":" + col("deviation_mm") +
        " with lines lw 1.5 lc rgb '#d62728' title " +
-       gp_string("paper's 10 linear points, path RMSE " +
+       gp_string("paper's 10 linear points at 1 kHz, path RMSE " +
                  text::fixed(r.linear10.path.rmse * 1e3, 3) + " mm") +
+       ", 'lx_tracking_linear10_60hz.csv' using " + col("tip_true_x_mm") + ":" +
+       col("deviation_mm") + " with lines lw 1 lc rgb '#ff7f0e' title " +
+       gp_string("paper's 10 linear points at 60 Hz, path RMSE " +
+                 text::fixed(r.paper60.path.rmse * 1e3, 3) + " mm") +
        ", 'lx_tracking_scurve.csv' using " + col("tip_true_x_mm") + ":" + col("deviation_mm") +
        " with lines lw 1.5 lc rgb '#1f77b4' title " +
-       gp_string("continuous S-curve, path RMSE " + text::fixed(r.scurve.path.rmse * 1e3, 3) +
-                 " mm") +
+       gp_string("continuous S-curve at 1 kHz, path RMSE " +
+                 text::fixed(r.scurve.path.rmse * 1e3, 3) + " mm") +
        "\n";
   b += "set title 'planned and actual x over time'\nset xlabel 't (s)'\nset ylabel 'x (mm)'\n";
   b += "plot 'lx_tracking_linear10.csv' using 1:" + col("tip_set_x_mm") +
