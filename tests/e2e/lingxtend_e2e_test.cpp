@@ -9,9 +9,16 @@
 // asserts how long anything took: the tests hold on a loaded 2-core machine.
 #include <gtest/gtest.h>
 
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -299,6 +306,37 @@ TEST(LingxtendEndToEnd, MalformedLinesAreRefusedAndMoveNothing) {
   EXPECT_EQ(after.text("fault"), "none");
   EXPECT_LE(Arm::max_diff(before.numbers("q", 6), after.numbers("q", 6)), 0.02) << after.line();
   EXPECT_EQ(after.text("tq"), before.text("tq"));
+}
+
+// tendril-sim's own refusals: one line naming the option and what it expects, exit code 1.
+TEST(LingxtendEndToEnd, BadFaultSpecsAreRefusedNamingTheOption) {
+  struct Case {
+    std::vector<std::string> args;
+    std::string says;
+  };
+  const std::vector<Case> cases = {
+      {{"--silence-servo", "9@1"}, "the servo is 1..6"},
+      {{"--silence-servo", "3"}, "--silence-servo needs SERVO@SECONDS"},
+      {{"--fault-servo", "2@1:XYZ"}, "the EMCY code is 1..FFFF in hex"},
+      {{"--storm", "abc"}, "is not a number"},
+  };
+  const std::string err = (std::filesystem::temp_directory_path() /
+                           ("tendril-lx-sim-err-" + std::to_string(::getpid())))
+                              .string();
+  for (const Case& c : cases) {
+    std::string cmd = std::string(TENDRIL_SIM) + " --arm lingxtend --bus sim";
+    for (const std::string& a : c.args) cmd += " '" + a + "'";
+    cmd += " > /dev/null 2> " + err;
+    const int rc = std::system(cmd.c_str());
+    ASSERT_TRUE(WIFEXITED(rc)) << cmd;
+    EXPECT_EQ(WEXITSTATUS(rc), 1) << cmd;
+    std::ifstream in(err);
+    std::stringstream text;
+    text << in.rdbuf();
+    EXPECT_NE(text.str().find(c.says), std::string::npos) << cmd << ": " << text.str();
+    EXPECT_EQ(text.str().rfind("tendril-sim: error: ", 0), 0u) << text.str();
+  }
+  std::filesystem::remove(err);
 }
 
 }  // namespace
