@@ -18,6 +18,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <ostream>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -245,6 +246,9 @@ struct FaultCase {
   const char* alarm;  // the alarm's code and name
   const char* names;  // what the alarm's message must name ("" for the bus)
 };
+
+// gtest prints the case by its name.
+void PrintTo(const FaultCase& c, std::ostream* os) { *os << c.name; }
 
 class BusFault : public ::testing::TestWithParam<FaultCase> {};
 

@@ -95,10 +95,19 @@ VirtualLingxtend::VirtualLingxtend(VirtualLingxtendOptions options) : options_(s
   // The drives enable one CiA 402 step per sync: wait for all of them, so that the arm is
   // ready for commands when the constructor returns.
   if (!settle_until([this] { return all_enabled(); }, 2.0)) {
+    std::string which;
+    with_bus([&](lingxtend::SimulatedBus& bus) {
+      for (u8 i = 0; i < 6; ++i) {
+        const canopen::cia402::State st = bus.drive(i).state();
+        if (st == canopen::cia402::State::OperationEnabled) continue;
+        which += std::string(which.empty() ? "" : ", ") + "axis " + std::to_string(i + 1) + " " +
+                 canopen::cia402::state_name(st);
+      }
+    });
     throw std::runtime_error(
-        "virtual LingXtend: the drives did not all reach operation enabled "
-        "within 2 s of bring-up on " +
-        can_bus_->name());
+        "virtual LingXtend: the drives did not all reach operation enabled within 2 s of "
+        "bring-up on " +
+        can_bus_->name() + " (" + which + "); the master: " + master_->last_fault_message());
   }
   // The controller reads the enabled statuswords: the next TPDOs, the next cycles.
   settle_until([] { return false; },
