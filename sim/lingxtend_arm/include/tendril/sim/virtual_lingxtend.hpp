@@ -113,6 +113,8 @@ class VirtualLingxtend : public link::Device {
   std::size_t drain(char* out, std::size_t cap) override;
 
   // Runs every control cycle due up to now_us (us since power-up); never goes back in time.
+  // On the SlcanPty path a call more than two loop periods late runs one cycle, late, instead
+  // of all the missed ones (their SYNCs would reach the wall-clock bus in one burst).
   void advance_to(u64 now_us);
   void run_for(double dt_s);
   u64 now_us() const { return now_us_; }
