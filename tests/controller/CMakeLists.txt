@@ -11,7 +11,8 @@ tendril_add_avr_link_test(controller controller_on_avr.cpp)
 # The LingXtend controller on six fake first-order servos (lingxtend_fake_servos.hpp) behind its
 # protocol session (lingxtend_rig.hpp).
 tendril_add_test(lingxtend_controller_test
-                 SOURCES lingxtend_state_test.cpp lingxtend_motion_test.cpp)
+                 SOURCES lingxtend_state_test.cpp lingxtend_motion_test.cpp
+                         lingxtend_tracking_test.cpp)
 
 # The LingXtend controller and session in float with the NullServoHal, linked for the ATmega2560.
 tendril_add_avr_link_test(lingxtend_controller lingxtend_on_avr.cpp)

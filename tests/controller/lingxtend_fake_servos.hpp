@@ -2,7 +2,10 @@
 // to inject, and a record of what the controller asked.
 //
 // Each drive follows its command as a first-order system, integrated in sub-steps between
-// the controller's cycles (the time comes from the calls' timestamps):
+// the controller's cycles (the time comes from the calls' timestamps), from `delay_us` after
+// the write that sent it (the CAN bus's: a drive takes a cycle's setpoints at the next SYNC
+// and interpolates to them over one sync period, two periods in all, 10 ms on the in-process
+// 5 ms bus; 0 applies them at once):
 //   Velocity mode (the sliders):  v' = (v_cmd - v) / tau_velocity,  x' = v
 //   Position mode (the joints):   x' = v_ff + (x_cmd - x) / tau_position
 // A drive reads its own frame: position = input + the offset it was built with (what
@@ -25,6 +28,7 @@ struct FakeServos {
   T offset[k_servo_axes] = {};
   T tau_velocity_s = T(0.010);
   T tau_position_s = T(0.015);
+  u32 delay_us = 10000;
 
   // What the controller did.
   int writes = 0;
@@ -36,6 +40,11 @@ struct FakeServos {
   ServoCommand<T> last[k_servo_axes] = {};
   u32 last_us = 0;
   bool have_time = false;
+  // Written, not applied yet (oldest first), with the time each takes effect.
+  static constexpr int k_pending = 64;
+  ServoCommand<T> pending[k_pending][k_servo_axes] = {};
+  u32 pending_due_us[k_pending] = {};
+  int pending_n = 0;
 
   // Injected faults.
   BusReport next_report{Status::Ok, k_servo_axes, 0};  // returned once by the next read()
@@ -66,9 +75,23 @@ struct FakeServos {
       have_time = true;
       return;
     }
+    // The setpoints that fall due up to now, each from its time on.
+    while (pending_n > 0 && static_cast<i32>(now_us - pending_due_us[0]) >= 0) {
+      integrate_to(pending_due_us[0]);
+      for (u8 i = 0; i < k_servo_axes; ++i) last[i] = pending[0][i];
+      for (int k = 1; k < pending_n; ++k) {
+        pending_due_us[k - 1] = pending_due_us[k];
+        for (u8 i = 0; i < k_servo_axes; ++i) pending[k - 1][i] = pending[k][i];
+      }
+      --pending_n;
+    }
+    integrate_to(now_us);
+  }
+
+  void integrate_to(u32 now_us) {
+    if (static_cast<i32>(now_us - last_us) <= 0) return;
     const T dt_total = static_cast<T>(static_cast<u32>(now_us - last_us)) * T(1e-6);
     last_us = now_us;
-    if (!(dt_total > 0)) return;
     const int n = static_cast<int>(std::ceil(dt_total / T(0.0002)));
     const T h = dt_total / static_cast<T>(n);
     for (int k = 0; k < n; ++k) {
@@ -97,7 +120,13 @@ struct FakeServos {
   void write(const ServoCommand<T> (&cmd)[k_servo_axes], u32 now_us) {
     advance_to(now_us);
     ++writes;
-    for (u8 i = 0; i < k_servo_axes; ++i) last[i] = cmd[i];
+    if (delay_us == 0 || pending_n == k_pending) {
+      for (u8 i = 0; i < k_servo_axes; ++i) last[i] = cmd[i];
+      return;
+    }
+    pending_due_us[pending_n] = now_us + delay_us;
+    for (u8 i = 0; i < k_servo_axes; ++i) pending[pending_n][i] = cmd[i];
+    ++pending_n;
   }
   BusReport read(ServoFeedback<T> (&fb)[k_servo_axes], u32 now_us) {
     advance_to(now_us);
@@ -119,6 +148,7 @@ struct FakeServos {
     advance_to(now_us);
     ++quick_stops;
     stopped = true;
+    pending_n = 0;  // a quick-stopped drive drops its targets
   }
 };
 

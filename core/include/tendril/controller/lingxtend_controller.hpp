@@ -301,6 +301,9 @@ class LingxtendController {
     for (u8 i = 0; i < k_servo_axes; ++i) q_meas_[i] = fb_[i].position - offset_[i];
   }
   void advance(T dt);  // the motion's setpoints at its next time
+  // The setpoints the drives are sent, ahead of q_set_ by what lies between a write and the
+  // axis following it (lingxtend_controller_cycle.hpp, "Latency").
+  void lead_commands(T dt, T scale, bool sampled);
   bool sample_motion(T tau, Inputs& q, Inputs& qd, Fault<T>& why);
   void hold_cycle(T dt, u32 now_us);
   void control(T dt);                // the servo commands for the setpoints
@@ -363,6 +366,9 @@ class LingxtendController {
   // Setpoints and measurements (m, rad).
   Inputs q_set_{};
   Inputs qd_set_{};
+  Inputs q_lead_{};   // the joints' position commands: the setpoints a latency ahead
+  Inputs qd_lead_{};  // ... their rates; the sliders' rates also a velocity-loop lag ahead
+  bool lead_sampled_ = false;  // this cycle's advance() sampled them from the motion
   Inputs q_meas_{};
   Inputs offset_{};               // drive reading - input, per axis, set by calibrate
   Inputs hold_raw_{};             // uncalibrated: where each drive is held (its own units)

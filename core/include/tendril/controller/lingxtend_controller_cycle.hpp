@@ -11,6 +11,18 @@
 //       the drive closes its own position loop.
 // The host's CAN master forwards the commands at its sync period; the controller writes every
 // cycle whatever its rate.
+//
+// Latency. A setpoint written now reaches a drive servo_delay_ms later (the bus applies a
+// cycle's targets at the next SYNC) and stays until the next write, one loop period: on
+// average the drive follows it (servo_delay + period / 2) late. A slider's velocity loop adds
+// its own first-order lag (slider_lag_ms): the carriage's speed is its command's, that much
+// later. So the drives are sent the motion's setpoints for those times ahead: the joints the
+// position and rate at t + servo_delay + period / 2, the sliders the rate at t +
+// servo_delay + period / 2 + slider_lag as the feed-forward, while the sliders' PID and the
+// following-error monitor compare the measurement with the setpoint at t. Every axis then
+// follows the path at the same time, and the tip stays on the line instead of the slow axes
+// trailing the fast ones. A planned motion is sampled ahead (clamped at its end); the hold and
+// rest extrapolate the present setpoint at its rate.
 #pragma once
 
 #include "tendril/controller/lingxtend_controller.hpp"
@@ -88,20 +100,27 @@ bool LingxtendController<T, H>::sample_motion(T tau, Inputs& q, Inputs& qd, Faul
       s = duck_.sample(tau);
       break;
     case lx::MotionKind::Line: {
-      // The IK of the tip's point now and a millisecond on (lingxtend_motion.hpp, Line); the
-      // difference is the rates' feed-forward.
-      const T h = static_cast<T>(0.001);
-      const T s0 = line_.path.at(tau).p, s1 = line_.path.at(tau + h).p;
+      // The IK of the tip's point now, and of its points 5 ms before and after: their central
+      // difference is the rates' feed-forward (the IK's rounding in float, some 1e-5 m, would
+      // make a one-sided millisecond's difference a noise of 0.05 m/s; the S-curve's jerk makes
+      // the central one's error h^2 j / 6, under 0.1 mm/s).
+      const T h = static_cast<T>(0.005);
+      const T s0 = line_.path.at(tau).p;
       const lingxtend::Choice<T> a =
           solve(line_.target_at(s0), line_.reference_at(s0), lingxtend::Policy::Nearest);
       if (a.status != Status::Ok) {
         why = lx::limit_fault(a.limit, Status::JointLimit);
         return false;
       }
-      const lingxtend::Choice<T> b =
-          solve(line_.target_at(s1), line_.reference_at(s1), lingxtend::Policy::Nearest);
+      const T t_lo = tau > h ? tau - h : static_cast<T>(0);
+      const T s_lo = line_.path.at(t_lo).p, s_hi = line_.path.at(tau + h).p;
+      const lingxtend::Choice<T> lo =
+          solve(line_.target_at(s_lo), line_.reference_at(s_lo), lingxtend::Policy::Nearest);
+      const lingxtend::Choice<T> hi =
+          solve(line_.target_at(s_hi), line_.reference_at(s_hi), lingxtend::Policy::Nearest);
       q = a.q;
-      for (usize i = 0; i < 6; ++i) qd[i] = b.status == Status::Ok ? (b.q[i] - a.q[i]) / h : 0;
+      const bool rate = lo.status == Status::Ok && hi.status == Status::Ok;
+      for (usize i = 0; i < 6; ++i) qd[i] = rate ? (hi.q[i] - lo.q[i]) / (tau + h - t_lo) : 0;
       return true;
     }
     case lx::MotionKind::Hold:
@@ -132,6 +151,8 @@ void LingxtendController<T, H>::advance(T dt) {
   }
   q_set_ = q;
   qd_set_ = scale * qd;
+  lead_commands(dt, scale, true);
+  lead_sampled_ = true;
   if ((stopping_ || feed_hold_) && !feed_.ramping() &&
       feed_.value() < static_cast<T>(k_lx_stopped_scale)) {
     qd_set_ = Inputs{};
@@ -158,6 +179,27 @@ void LingxtendController<T, H>::advance(T dt) {
       return;
     }
     complete_motion();
+  }
+}
+
+template <typename T, typename H>
+void LingxtendController<T, H>::lead_commands(T dt, T scale, bool sampled) {
+  const T ms = static_cast<T>(0.001);
+  const T joint_lead = params_[lx::ParamId::ServoDelayMs] * ms + dt / static_cast<T>(2);
+  const T slider_lead = joint_lead + params_[lx::ParamId::SliderLagMs] * ms;
+  Inputs q, qd, qs, qds;
+  Fault<T> why = no_fault<T>();
+  if (sampled && sample_motion(math::min(tau_ + scale * joint_lead, duration_), q, qd, why) &&
+      sample_motion(math::min(tau_ + scale * slider_lead, duration_), qs, qds, why)) {
+    for (usize i = 0; i < 6; ++i) {
+      q_lead_[i] = q[i];
+      qd_lead_[i] = scale * (i < 2 ? qds[i] : qd[i]);
+    }
+    return;
+  }
+  for (usize i = 0; i < 6; ++i) {
+    q_lead_[i] = q_set_[i] + (i < 2 ? slider_lead : joint_lead) * qd_set_[i];
+    qd_lead_[i] = qd_set_[i];
   }
 }
 
@@ -258,14 +300,20 @@ void LingxtendController<T, H>::hold_cycle(T dt, u32 now_us) {
 
 template <typename T, typename H>
 void LingxtendController<T, H>::control(T dt) {
+  if (!lead_sampled_) lead_commands(dt, static_cast<T>(1), false);
+  lead_sampled_ = false;
   for (usize i = 0; i < 2; ++i) {
     const T to_go = math::fabs(goal_[i] - q_meas_[i]);
-    const T u = slider_pid_[i].step(to_go, q_set_[i], q_meas_[i], dt, qd_set_[i]);
+    // The PID's feed-forward is kff v_ff with kff = 1 + kd: the drive's share is the rate
+    // ahead (Latency above), the derivative's -kd v is made up with the rate now.
+    const control::PidGains<T>& g = slider_pid_[i].pid().gains();
+    const T v_ff = g.kff > 0 ? (qd_lead_[i] + g.kd * qd_set_[i]) / g.kff : qd_set_[i];
+    const T u = slider_pid_[i].step(to_go, q_set_[i], q_meas_[i], dt, v_ff);
     cmd_[i] = ServoCommand<T>{ServoMode::Velocity, q_set_[i] + offset_[i], u, static_cast<T>(0)};
   }
   for (usize i = 2; i < 6; ++i) {
-    cmd_[i] =
-        ServoCommand<T>{ServoMode::Position, q_set_[i] + offset_[i], qd_set_[i], static_cast<T>(0)};
+    cmd_[i] = ServoCommand<T>{ServoMode::Position, q_lead_[i] + offset_[i], qd_lead_[i],
+                              static_cast<T>(0)};
   }
 }
 

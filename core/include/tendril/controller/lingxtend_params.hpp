@@ -42,6 +42,8 @@ enum class ParamId : u8 {
   Seg3Kp,  // [500, 1212] mm
   Seg3Ki,
   Seg3Kd,
+  ServoDelayMs,  // from write() to a drive following the setpoints (CANopen: two sync periods)
+  SliderLagMs,   // the slider drives' velocity loop, as a first-order time constant
   Count
 };
 
@@ -108,6 +110,10 @@ inline ParamSpec<T> param_spec(ParamId id) {
       const char* names[3] = {"seg1_kd", "seg2_kd", "seg3_kd"};
       return ParamSpec<T>{names[k], "", g.gains[k].kd, 0, 10};
     }
+    case ParamId::ServoDelayMs:
+      return ParamSpec<T>{"servo_delay_ms", "ms", 10, 0, 100};
+    case ParamId::SliderLagMs:
+      return ParamSpec<T>{"slider_lag_ms", "ms", 2, 0, 100};
     case ParamId::Count:
       break;
   }
