@@ -199,8 +199,9 @@ TYPED_TEST(LxMotion, HoldKeepsTheWorldPoseWhileTheBaseMoves) {
       "100 mm/s and 2.9 deg/s, %.3f mm after the first second\n",
       worst, steady);
   // The base starts at full speed: the sliders' loop catches up within a second (the segmented
-  // PID's integral), then holds the tool within a fraction of a millimetre.
-  EXPECT_LT(worst, 5.0);
+  // PID's integral), then holds the tool within a fraction of a millimetre. The start's catch-up
+  // is the larger for the drives' 10 ms setpoint delay (4.9 mm; 4.1 mm without it).
+  EXPECT_LT(worst, 6.0);
   EXPECT_LT(steady, 0.5);
   EXPECT_EQ(r.reply("stop"), "ok");
   EXPECT_EQ(r.c.state(), State::Idle);

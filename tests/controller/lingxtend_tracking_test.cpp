@@ -1,9 +1,9 @@
 // The continuous line's deviation and the latency compensation (lingxtend_controller_cycle.hpp,
 // "Latency") on the fake drives (lingxtend_fake_servos.hpp, setpoints applied 10 ms after the
-// write, as on the in-process CAN bus; slider_lag_ms set to the fake's 10 ms velocity loop): the paper's A -> B test (section IV.C) with its ten
-// linear points and with our continuous S-curve, at 60 Hz and 1 kHz, the RMS distance of the
-// plant's tool tip (FK) from the planned line over the motion; the same with the compensation
-// off, and with drives slower than the controller assumes.
+// write, as on the in-process CAN bus; slider_lag_ms set to the fake's 10 ms velocity loop): the
+// paper's A -> B test (section IV.C) with its ten linear points and with our continuous S-curve, at
+// 60 Hz and 1 kHz, the RMS distance of the plant's tool tip (FK) from the planned line over the
+// motion; the same with the compensation off, and with drives slower than the controller assumes.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -32,7 +32,7 @@ double from_ab_mm(const Vec3<double>& p) {
 }
 
 struct Tracked {
-  double rms_mm;    // the plant's tip from the line
+  double rms_mm;     // the plant's tip from the line
   double slider_mm;  // the sliders' largest |setpoint - plant|
 };
 

@@ -6,3 +6,7 @@ tendril_add_test(lingxtend_arm_test
 tendril_add_test(lingxtend_experiments_test
   SOURCES lingxtend_experiments_test.cpp
   LIBS tendril::lingxtend_experiments)
+# The paper's A -> B tracking test on the virtual arm, the latency compensation on and off.
+tendril_add_test(lingxtend_arm_tracking_test
+  SOURCES lingxtend_tracking_test.cpp
+  LIBS tendril::sim_lingxtend_arm)

@@ -366,8 +366,8 @@ class LingxtendController {
   // Setpoints and measurements (m, rad).
   Inputs q_set_{};
   Inputs qd_set_{};
-  Inputs q_lead_{};   // the joints' position commands: the setpoints a latency ahead
-  Inputs qd_lead_{};  // ... their rates; the sliders' rates also a velocity-loop lag ahead
+  Inputs q_lead_{};            // the joints' position commands: the setpoints a latency ahead
+  Inputs qd_lead_{};           // ... their rates; the sliders' rates also a velocity-loop lag ahead
   bool lead_sampled_ = false;  // this cycle's advance() sampled them from the motion
   Inputs q_meas_{};
   Inputs offset_{};               // drive reading - input, per axis, set by calibrate

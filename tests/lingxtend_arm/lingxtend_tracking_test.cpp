@@ -1,0 +1,141 @@
+// The paper's A -> B tracking test (section IV.C) on the virtual arm (sim/lingxtend_arm): the
+// controller, the servo-bus master and the six simulated drives with their loops, compliance
+// and friction. The RMS distance of the true tool tip (FK of the drives' load positions) from
+// the planned line while the motion runs, with the paper's ten linear points and with our
+// continuous S-curve, with the latency compensation (lingxtend_controller_cycle.hpp,
+// "Latency") and without it, at 1 kHz on the in-process bus (5 ms sync) and at the paper's
+// 60 Hz with a 60 Hz sync.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+#include <string>
+
+#include "tendril/arms/lingxtend.hpp"
+#include "tendril/sim/virtual_lingxtend.hpp"
+
+namespace tendril::sim::test {
+namespace {
+
+using protocol::State;
+
+double from_ab_mm(const Vec3<double>& p) {
+  const double a[3] = {0.3, 0.2, 0.4}, b[3] = {0.58, 0.2, 0.4};
+  double ab[3], ap[3], l2 = 0, t = 0;
+  for (int i = 0; i < 3; ++i) {
+    ab[i] = b[i] - a[i];
+    ap[i] = p[i] - a[i];
+    l2 += ab[i] * ab[i];
+    t += ap[i] * ab[i];
+  }
+  t = std::fmin(1.0, std::fmax(0.0, t / l2));
+  double d2 = 0;
+  for (int i = 0; i < 3; ++i) d2 += std::pow(ap[i] - t * ab[i], 2);
+  return 1000 * std::sqrt(d2);
+}
+
+// The last line of the output after `line`, running up to 0.2 s for it.
+std::string reply(VirtualLingxtend& arm, const std::string& line) {
+  arm.take_output();
+  arm.send_line(line);
+  for (int i = 0; i < 200; ++i) {
+    std::istringstream in(arm.pending_output());
+    std::string last;
+    for (std::string l; std::getline(in, l);) {
+      while (!l.empty() && (l.back() == '\r' || l.back() == '\n')) l.pop_back();
+      if (!l.empty()) last = l;
+    }
+    if (last == "ok" || last.rfind("error", 0) == 0) return last;
+    arm.run_for(0.001);
+  }
+  return "";
+}
+
+bool run_until_idle(VirtualLingxtend& arm, double max_s) {
+  for (double t = 0; t < max_s; t += 0.001) {
+    arm.run_for(0.001);
+    if (arm.controller().state() != State::Moving) return true;
+  }
+  return false;
+}
+
+struct Config {
+  double loop_hz;
+  std::uint32_t sync_us;
+  const char* delay_ms;
+  const char* lag_ms;
+};
+
+double track(const char* mode, const Config& s) {
+  VirtualLingxtendOptions o;
+  o.loop_hz = s.loop_hz;
+  o.sync_period_us = s.sync_us;
+  o.calibrated = true;
+  VirtualLingxtend arm(o);
+  EXPECT_EQ(reply(arm, std::string("set servo_delay_ms ") + s.delay_ms), "ok");
+  EXPECT_EQ(reply(arm, std::string("set slider_lag_ms ") + s.lag_ms), "ok");
+  EXPECT_EQ(reply(arm, "move 300 200 400"), "ok");
+  EXPECT_TRUE(run_until_idle(arm, 20));
+  arm.run_for(1.0);
+  double sum = 0, ax[6] = {}, at_rest = 0;
+  long n = 0;
+  bool moving = false;
+  arm.on_cycle([&](const LxCycleView& v) {
+    if (v.bus == nullptr) return;
+    tendril::lingxtend::Inputs<double> q{};
+    for (u8 i = 0; i < 6; ++i) q[i] = v.bus->drive(i).servo().state().load_position;
+    const double d = from_ab_mm(tendril::lingxtend::forward(v.controller.model(), q).p_m);
+    if (!moving) {
+      at_rest = d;
+      return;
+    }
+    sum += d * d;
+    for (int i = 0; i < 6; ++i) {
+      auto qs = v.controller.setpoint();
+      qs[i] = q[i];
+      const double di = from_ab_mm(tendril::lingxtend::forward(v.controller.model(), qs).p_m);
+      ax[i] += di * di;
+    }
+    ++n;
+  });
+  arm.run_for(0.02);
+  std::printf("  %s: the tip at rest at A %.4f mm from the line;", mode, at_rest);
+  EXPECT_EQ(reply(arm, std::string("move 580 200 400 ") + mode), "ok");
+  moving = true;
+  EXPECT_TRUE(run_until_idle(arm, 30));
+  moving = false;
+  std::printf(" each axis's error alone, RMS (mm)");
+  for (int i = 0; i < 6; ++i) std::printf(" %.4f", std::sqrt(ax[i] / n));
+  arm.run_for(1.0);
+  std::printf("; at rest at B %.4f mm\n", at_rest);  // at_rest: the last cycle's
+  return n > 0 ? std::sqrt(sum / static_cast<double>(n)) : 0;
+}
+
+// Both methods, compensated and not, at the two rates. The compensation removes the axes'
+// lag from both; what is left (some 0.05 mm) is the same for both and is there at rest too:
+// theta3's harmonic gear deflected by the tool's weight (the drive closes its loop on the
+// motor's encoder), which no interpolation changes. So the continuous line is not 3 times
+// better than the ten points here; this test holds what is true: both within the paper's
+// 0.38 mm, the compensated line within 0.1 mm and at least 3 times better than uncompensated.
+TEST(LxArmTracking, LatencyCompensationRemovesTheAxesLagFromBothMethods) {
+  struct Case {
+    Config on, off;
+  };
+  for (const Case& c : {Case{Config{1000, 5000, "10", "2"}, Config{1000, 5000, "0", "0"}},
+                        Case{Config{60, 16667, "33.3", "2"}, Config{60, 16667, "0", "0"}}}) {
+    const double lin = track("linear10", c.on), sc = track("scurve", c.on);
+    const double lin_off = track("linear10", c.off), sc_off = track("scurve", c.off);
+    std::printf(
+        "virtual arm, A->B at %g Hz (sync %u us), RMS from the line: compensated linear10 %.4f "
+        "mm, scurve %.4f mm; uncompensated %.4f, %.4f mm\n",
+        c.on.loop_hz, c.on.sync_us, lin, sc, lin_off, sc_off);
+    EXPECT_LT(lin, 0.38);
+    EXPECT_LT(sc, 0.1);
+    EXPECT_LT(3 * sc, sc_off);
+    EXPECT_LT(lin, lin_off);
+  }
+}
+
+}  // namespace
+}  // namespace tendril::sim::test
