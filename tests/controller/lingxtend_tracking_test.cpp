@@ -15,9 +15,13 @@
 namespace tendril::controller::test {
 namespace {
 
-// Distance (mm) of the tip p (m) from the segment A-B.
-double from_ab_mm(const Vec3<double>& p) {
-  const double a[3] = {0.3, 0.2, 0.4}, b[3] = {0.58, 0.2, 0.4};
+// The paper's A and B (m), and a B off the rail's direction, across and down.
+constexpr double k_a[3] = {0.3, 0.2, 0.4};
+constexpr double k_b[3] = {0.58, 0.2, 0.4};
+constexpr double k_b_diagonal[3] = {0.5, 0.32, 0.33};
+
+// Distance (mm) of the tip p (m) from the segment a-b.
+double from_line_mm(const Vec3<double>& p, const double (&a)[3], const double (&b)[3]) {
   double ab[3], ap[3], l2 = 0, t = 0;
   for (int i = 0; i < 3; ++i) {
     ab[i] = b[i] - a[i];
@@ -41,7 +45,7 @@ struct Plant {
   bool compensate = true;
 };
 
-Tracked track(const char* mode, const char* hz, const Plant& p) {
+Tracked track(const char* mode, const char* hz, const Plant& p, const double (&b)[3] = k_b) {
   LxRig<double> r;
   r.hal.delay_us = static_cast<u32>(p.delay_ms * 1000 + 0.5);
   r.hal.tau_velocity_s = p.slider_tau_ms / 1000;
@@ -55,11 +59,13 @@ Tracked track(const char* mode, const char* hz, const Plant& p) {
   EXPECT_EQ(r.reply("calibrate"), "ok");
   EXPECT_EQ(r.reply("move 300 200 400"), "ok");
   EXPECT_TRUE(r.run_until_idle(20, 1.5));
-  EXPECT_EQ(r.reply(std::string("move 580 200 400 ") + mode), "ok");
+  char to[64];
+  std::snprintf(to, sizeof(to), "move %.1f %.1f %.1f ", b[0] * 1000, b[1] * 1000, b[2] * 1000);
+  EXPECT_EQ(r.reply(std::string(to) + mode), "ok");
   double sum = 0, slider = 0;
   long n = 0;
   EXPECT_TRUE(r.run_until_idle(30, 0, [&] {
-    const double d = from_ab_mm(lingxtend::forward(r.c.model(), r.plant()).p_m);
+    const double d = from_line_mm(lingxtend::forward(r.c.model(), r.plant()).p_m, k_a, b);
     sum += d * d;
     ++n;
     for (int i = 0; i < 2; ++i)
@@ -98,6 +104,27 @@ TEST(LxTracking, TheContinuousLineStaysOnTheLineThreeTimesBetterThanTenPoints) {
     EXPECT_GT(sc_off.slider_mm, 3 * sc.slider_mm) << hz;
     // Drives slower than the parameters say: still a third of the uncompensated deviation.
     EXPECT_LT(3 * sc_slow.rms_mm, sc_off.rms_mm) << hz;
+  }
+}
+
+// The paper's line runs along the rail, so an error the two sliders share moves the tip along
+// it, not off it. A line across and down the workspace, from A to (500, 320, 330) mm, sees
+// every axis: ten points bow off it between their points (joint-space segments), the
+// continuous line does not, and only with the compensation does that show.
+TEST(LxTracking, OffTheRailDirectionTheContinuousLineIsFiveTimesBetter) {
+  for (const char* hz : {"60", "1000"}) {
+    Plant off;
+    off.compensate = false;
+    const Tracked lin = track("linear10", hz, Plant{}, k_b_diagonal);
+    const Tracked sc = track("scurve", hz, Plant{}, k_b_diagonal);
+    const Tracked lin_off = track("linear10", hz, off, k_b_diagonal);
+    const Tracked sc_off = track("scurve", hz, off, k_b_diagonal);
+    std::printf(
+        "A->(500, 320, 330) at %s Hz, RMS from the line: compensated linear10 %.4f mm, scurve "
+        "%.4f mm; uncompensated %.4f, %.4f mm\n",
+        hz, lin.rms_mm, sc.rms_mm, lin_off.rms_mm, sc_off.rms_mm);
+    EXPECT_LT(5 * sc.rms_mm, lin.rms_mm) << hz;
+    EXPECT_LT(5 * sc.rms_mm, sc_off.rms_mm) << hz;
   }
 }
 
