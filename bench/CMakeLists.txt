@@ -6,13 +6,14 @@ find_package(Eigen3 REQUIRED NO_MODULE)
 
 add_executable(tendril_bench main.cpp benchmarks.cpp dataset.cpp accuracy.cpp summary.cpp
                              motion_benchmarks.cpp control_benchmarks.cpp lingxtend_bench.cpp
-                             workspace_benchmarks.cpp)
+                             lingxtend_control_benchmarks.cpp workspace_benchmarks.cpp)
 # The KDL model of the arm is shared with the oracle tests (tests/oracle/worm3dof_kdl.hpp).
 target_include_directories(tendril_bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}
                                                  ${PROJECT_SOURCE_DIR}/tests)
 target_link_libraries(tendril_bench PRIVATE tendril::core benchmark::benchmark
                                              ${orocos_kdl_LIBRARIES} Eigen3::Eigen)
-target_link_libraries(tendril_bench PRIVATE tendril::host)  # the workspace sampler
+target_link_libraries(tendril_bench PRIVATE tendril::host)  # the workspace sampler, SLCAN
+target_link_libraries(tendril_bench PRIVATE tendril::sim_lingxtend_arm)  # the virtual LingXtend
 set_target_properties(tendril_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY
                                                ${CMAKE_BINARY_DIR}/bench)
 
