@@ -20,8 +20,12 @@ namespace {
 
 using protocol::State;
 
-double from_ab_mm(const Vec3<double>& p) {
-  const double a[3] = {0.3, 0.2, 0.4}, b[3] = {0.58, 0.2, 0.4};
+// The paper's A and B (m), and a B off the rail's direction, across and down.
+constexpr double k_a[3] = {0.3, 0.2, 0.4};
+constexpr double k_b[3] = {0.58, 0.2, 0.4};
+constexpr double k_b_diagonal[3] = {0.5, 0.32, 0.33};
+
+double from_line_mm(const Vec3<double>& p, const double (&a)[3], const double (&b)[3]) {
   double ab[3], ap[3], l2 = 0, t = 0;
   for (int i = 0; i < 3; ++i) {
     ab[i] = b[i] - a[i];
@@ -67,7 +71,7 @@ struct Config {
   const char* lag_ms;
 };
 
-double track(const char* mode, const Config& s) {
+double track(const char* mode, const Config& s, const double (&b)[3] = k_b) {
   VirtualLingxtendOptions o;
   o.loop_hz = s.loop_hz;
   o.sync_period_us = s.sync_us;
@@ -85,7 +89,7 @@ double track(const char* mode, const Config& s) {
     if (v.bus == nullptr) return;
     tendril::lingxtend::Inputs<double> q{};
     for (u8 i = 0; i < 6; ++i) q[i] = v.bus->drive(i).servo().state().load_position;
-    const double d = from_ab_mm(tendril::lingxtend::forward(v.controller.model(), q).p_m);
+    const double d = from_line_mm(tendril::lingxtend::forward(v.controller.model(), q).p_m, k_a, b);
     if (!moving) {
       at_rest = d;
       return;
@@ -94,14 +98,17 @@ double track(const char* mode, const Config& s) {
     for (int i = 0; i < 6; ++i) {
       auto qs = v.controller.setpoint();
       qs[i] = q[i];
-      const double di = from_ab_mm(tendril::lingxtend::forward(v.controller.model(), qs).p_m);
+      const double di =
+          from_line_mm(tendril::lingxtend::forward(v.controller.model(), qs).p_m, k_a, b);
       ax[i] += di * di;
     }
     ++n;
   });
   arm.run_for(0.02);
   std::printf("  %s: the tip at rest at A %.4f mm from the line;", mode, at_rest);
-  EXPECT_EQ(reply(arm, std::string("move 580 200 400 ") + mode), "ok");
+  char to[64];
+  std::snprintf(to, sizeof(to), "move %.1f %.1f %.1f ", b[0] * 1000, b[1] * 1000, b[2] * 1000);
+  EXPECT_EQ(reply(arm, std::string(to) + mode), "ok");
   moving = true;
   EXPECT_TRUE(run_until_idle(arm, 30));
   moving = false;
@@ -134,6 +141,23 @@ TEST(LxArmTracking, LatencyCompensationRemovesTheAxesLagFromBothMethods) {
     EXPECT_LT(sc, 0.1);
     EXPECT_LT(3 * sc, sc_off);
     EXPECT_LT(lin, lin_off);
+  }
+}
+
+// Off the rail's direction, A to (500, 320, 330) mm: ten points bow off the line between their
+// points (joint-space segments), the continuous line does not, but here the sliders' own
+// error no longer moves the tip along the line: the continuous line is closer than the ten
+// points, not 3 times (1.9 times at 1 kHz, 1.25 at 60 Hz; the sliders' error, 0.25 and 0.44 mm
+// RMS at 1 kHz, does not change with slider_lag_ms from 2 to 15 ms: it is not their lag).
+TEST(LxArmTracking, OffTheRailDirectionTheContinuousLineIsCloserThanTenPoints) {
+  for (const Config& c : {Config{1000, 5000, "10", "2"}, Config{60, 16667, "33.3", "2"}}) {
+    const double lin = track("linear10", c, k_b_diagonal), sc = track("scurve", c, k_b_diagonal);
+    std::printf(
+        "virtual arm, A->(500, 320, 330) at %g Hz (sync %u us), compensated: linear10 %.4f mm, "
+        "scurve %.4f mm\n",
+        c.loop_hz, c.sync_us, lin, sc);
+    EXPECT_LT(sc, lin);
+    EXPECT_LT(lin, 1.0);
   }
 }
 
