@@ -348,7 +348,11 @@ TYPED_TEST(LxState, MalformedLinesAreRefusedAndNothingMoves) {
        "error 201 joint_limit: theta3 at 95.00 deg beyond its limit 90.00 deg"},
       {"joints 200 410 0 90 0 0",
        "error 201 joint_limit: slider gap at 14.00 mm below its limit 20.00 mm"},
-      {"move 300 200 2000", "error 200 out_of_reach: target needs "},
+      {"move 300 200 2000",
+       "error 200 out_of_reach: target puts the linkage apex 2000.00 mm high, above its highest "},
+      {"move 300 200 0",
+       "error 200 out_of_reach: target puts the linkage apex 0.00 mm high, below its lowest "},
+      {"move 300 1500 400", "error 200 out_of_reach: target lies "},
   };
   for (const auto& k : cases) {
     const std::string got = r.reply(k.line);

@@ -88,6 +88,10 @@ inline Fault<T> limit_fault(const lingxtend::LimitViolation<T>& v, Status s) {
   const T bound = v.value < v.min ? v.min : v.max;
   switch (v.constraint) {
     case Constraint::Reach:
+      // Two reaches (lingxtend_ik.hpp, solve()): the apex's height, whose range starts above
+      // the links' pivots (detail index 1, the bound it misses), or the tip's distance across
+      // the rail, whose range starts at 0 (index 0, the most the serial part reaches).
+      if (v.min > 0) return make_fault(Status::OutOfReach, 1, v.value * mm, bound * mm);
       return make_fault(Status::OutOfReach, 0, v.value * mm, v.max * mm);
     case Constraint::RailStart:
     case Constraint::RailEnd:

@@ -134,6 +134,7 @@ struct LxTexts {
   Phrase needs, reaches, cannot_meet, needed, allowed, per_s, per_s2;
   Phrase servo_silent, servo_fault, error_code, storm, bad_frame, bus;
   Phrase clear_refused, top_above, drifts;
+  Phrase across, apex_at, apex_high, apex_lowest, apex_highest;
 };
 
 inline const LxTexts& lx_texts() {
@@ -171,7 +172,7 @@ inline const LxTexts& lx_texts() {
       {" lags "},
       {", limit "},
       {" reports a value that is not finite"},
-      {"target needs "},
+      {"target lies "},
       {", the arm reaches "},
       {" cannot meet its limits"},
       {" needs "},
@@ -187,6 +188,11 @@ inline const LxTexts& lx_texts() {
       {"clear refused: "},
       {" above the ceiling "},
       {" would drift "},
+      {" across the rail"},
+      {"target puts the linkage apex "},
+      {" high"},
+      {", below its lowest "},
+      {", above its highest "},
   };
   return t;
 }

@@ -60,8 +60,17 @@ bool put_lx_message(LineBuffer<C>& b, Status s, const Detail<T>& d, bool has_req
       put_limit(b, d);
       return true;
     case Status::OutOfReach:
-      b.put(x.needs);
+      if (d.index == 1) {  // the height the linkage's apex would need
+        b.put(x.apex_at);
+        put_quantity(b, d.value, x.unit_mm);
+        b.put(x.apex_high);
+        b.put(d.value < d.limit ? x.apex_lowest : x.apex_highest);
+        put_quantity(b, d.limit, x.unit_mm);
+        return true;
+      }
+      b.put(x.needs);  // how far across the rail the tip lies
       put_quantity(b, d.value, x.unit_mm);
+      b.put(x.across);
       b.put(x.reaches);
       put_quantity(b, d.limit, x.unit_mm);
       return true;
