@@ -206,6 +206,21 @@ TYPED_TEST(LxState, ClearIsRefusedWhileADriveStillReportsAFault) {
   EXPECT_EQ(r.c.state(), State::Idle);
 }
 
+// A motion while a drive is not in "operation enabled" (still coming up, or switched off by
+// its own panel) is refused naming the drive, not the controller's state.
+TYPED_TEST(LxState, AMotionWhileADriveIsNotEnabledNamesTheDrive) {
+  using T = TypeParam;
+  LxRig<T> r;
+  r.reply("calibrate");
+  r.hal.enabled = false;
+  r.cycle();
+  EXPECT_EQ(r.reply("joints 200 700 0 90 0 0"),
+            "error 404 not_allowed: slider 1 servo is not in operation enabled");
+  r.hal.enabled = true;
+  r.cycle();
+  EXPECT_EQ(r.reply("joints 200 700 0 90 0 0"), "ok");
+}
+
 TYPED_TEST(LxState, NonFiniteFeedbackIsAFault) {
   using T = TypeParam;
   LxRig<T> r;

@@ -134,7 +134,7 @@ struct LxTexts {
   Phrase needs, reaches, cannot_meet, needed, allowed, per_s, per_s2;
   Phrase servo_silent, servo_fault, error_code, storm, bad_frame, bus;
   Phrase clear_refused, top_above, drifts;
-  Phrase across, apex_at, apex_high, apex_lowest, apex_highest;
+  Phrase across, apex_at, apex_high, apex_lowest, apex_highest, not_enabled;
 };
 
 inline const LxTexts& lx_texts() {
@@ -193,6 +193,7 @@ inline const LxTexts& lx_texts() {
       {" high"},
       {", below its lowest "},
       {", above its highest "},
+      {" servo is not in operation enabled"},
   };
   return t;
 }

@@ -105,6 +105,11 @@ bool put_lx_message(LineBuffer<C>& b, Status s, const Detail<T>& d, bool has_req
       b.put(d.index > 10 ? x.per_s2 : x.per_s);
       return true;
     }
+    case Status::NotAllowed:
+      if (!servo) return false;  // the state refuses it: the shared message
+      b.put(axis_name(d.index));
+      b.put(x.not_enabled);
+      return true;
     case Status::EncoderImplausible:
       b.put(axis_name(d.index));
       b.put(x.not_finite);
