@@ -206,6 +206,30 @@ TYPED_TEST(LxState, ClearIsRefusedWhileADriveStillReportsAFault) {
   EXPECT_EQ(r.c.state(), State::Idle);
 }
 
+// A fault of the bus as a whole (no drive named: a foreign node's storm, a line from the
+// adapter that is no frame) reads as the bus's, not as a servo's.
+TYPED_TEST(LxState, ABusFaultNamingNoServoReadsAsTheBus) {
+  using T = TypeParam;
+  const struct {
+    Status s;
+    const char* line;
+  } cases[] = {
+      {Status::MalformedFrame,
+       "event alarm 603 malformed_frame: bus received input that is not a frame"},
+      {Status::BusOverload,
+       "event alarm 602 bus_overload: bus frame storm, over the bus capacity"},
+      {Status::ServoTimeout, "event alarm 600 servo_timeout: bus: the drives stopped answering"},
+  };
+  for (const auto& k : cases) {
+    LxRig<T> r;
+    r.reply("calibrate");
+    r.hal.next_report = BusReport{k.s, k_servo_axes, 0};
+    r.cycle();
+    EXPECT_EQ(r.c.state(), State::Alarm);
+    EXPECT_TRUE(r.has_line(k.line)) << k.line;
+  }
+}
+
 // A motion while a drive is not in "operation enabled" (still coming up, or switched off by
 // its own panel) is refused naming the drive, not the controller's state.
 TYPED_TEST(LxState, AMotionWhileADriveIsNotEnabledNamesTheDrive) {

@@ -135,6 +135,7 @@ struct LxTexts {
   Phrase servo_silent, servo_fault, error_code, storm, bad_frame, bus;
   Phrase clear_refused, top_above, drifts;
   Phrase across, apex_at, apex_high, apex_lowest, apex_highest, not_enabled;
+  Phrase bus_silent, bus_fault, bus_bad_frame;
 };
 
 inline const LxTexts& lx_texts() {
@@ -194,6 +195,9 @@ inline const LxTexts& lx_texts() {
       {", below its lowest "},
       {", above its highest "},
       {" servo is not in operation enabled"},
+      {": the drives stopped answering"},
+      {": a drive reports a fault"},
+      {" received input that is not a frame"},
   };
   return t;
 }

@@ -121,13 +121,17 @@ bool put_lx_message(LineBuffer<C>& b, Status s, const Detail<T>& d, bool has_req
       if (has_request) b.put(x.clear_refused);
       if (servo) {
         b.put(axis_name(d.index));
-      } else {
+        b.put(s == Status::ServoTimeout  ? x.servo_silent
+              : s == Status::ServoFault  ? x.servo_fault
+              : s == Status::BusOverload ? x.storm
+                                         : x.bad_frame);
+      } else {  // the bus as a whole: a storm from a foreign node, a garbled adapter line
         b.put(x.bus);
+        b.put(s == Status::ServoTimeout  ? x.bus_silent
+              : s == Status::ServoFault  ? x.bus_fault
+              : s == Status::BusOverload ? x.storm
+                                         : x.bus_bad_frame);
       }
-      b.put(s == Status::ServoTimeout  ? x.servo_silent
-            : s == Status::ServoFault  ? x.servo_fault
-            : s == Status::BusOverload ? x.storm
-                                       : x.bad_frame);
       if (s == Status::ServoFault) {
         b.put(x.error_code);
         put_hex4(b, static_cast<u16>(d.value));
