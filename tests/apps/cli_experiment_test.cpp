@@ -102,6 +102,12 @@ TEST(CliExperiment, LingxtendTrackingJsonAndFiles) {
   EXPECT_GT(sc, 0.001);
   EXPECT_LT(sc, 2.0);
   EXPECT_NEAR(j["tracking"]["ratio"].get<double>(), lin / sc, 1e-3 * lin / sc);
+  // Against the paper's reported 0.38 mm: its method at most that, ours 3 times lower (the
+  // target); a run that misses it says so among the warnings.
+  EXPECT_NEAR(j["tracking"]["reported_ratio"].get<double>(), 0.38 / sc, 1e-3 * 0.38 / sc);
+  EXPECT_LT(lin, 0.38);
+  EXPECT_GT(j["tracking"]["reported_ratio"].get<double>(), 3.0);
+  EXPECT_TRUE(j["warnings"].empty()) << j["warnings"].dump();
   EXPECT_TRUE(fs::exists(d / "lx_tracking_linear10.csv"));
   EXPECT_TRUE(fs::exists(d / "lx_tracking_scurve.csv"));
   const std::string report = read(d / "report.md");

@@ -223,9 +223,10 @@ std::string report(const Results& r, const RunOptions& o) {
     s += "| continuous S-curve (ours) at 1 kHz | — | " + mm(t.scurve.path.rmse) + " | " +
          mm(t.scurve.path.max) + " | " + mm(t.scurve.lateral.rmse) + " | " +
          mm(t.scurve.arrival.max) + " | " + text::fixed(t.scurve.duration_s, 2) + " s |\n\n";
-    s += "Ratio of the paper's method's path RMSE to ours: " + text::fixed(t.ratio(), 2) +
-         " on the same 1 kHz loop, " + text::fixed(t.paper_ratio(), 2) +
-         " with the paper's 60 Hz loop (target ≥ 3).\n\n";
+    s += "The paper's reported 0.38 mm over our path RMSE: " + text::fixed(t.reported_ratio(), 2) +
+         " (target ≥ 3). The paper's method's path RMSE over ours on this simulated arm: " +
+         text::fixed(t.ratio(), 2) + " on the same 1 kHz loop, " + text::fixed(t.paper_ratio(), 2) +
+         " with the paper's 60 Hz loop.\n\n";
   }
   if (r.slider) {
     const SliderResult& x = *r.slider;

@@ -81,6 +81,12 @@ struct TrackingResult {
   double paper_ratio() const {
     return scurve.path.rmse > 0 ? paper60.path.rmse / scurve.path.rmse : 0;
   }
+  // The paper's reported RMSE for its method on its arm (section IV.C, Fig. 18c; m), and ours
+  // against it: the target is the paper's method at most that, ours at least 3 times lower.
+  static constexpr double k_paper_rmse_m = 0.38e-3;
+  double reported_ratio() const {
+    return scurve.path.rmse > 0 ? k_paper_rmse_m / scurve.path.rmse : 0;
+  }
 };
 
 struct SliderStep {
