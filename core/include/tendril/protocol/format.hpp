@@ -68,11 +68,13 @@ void format_error(LineBuffer<C>& b, Status s, const Detail<T>& d, const ErrorCon
   put_detail_message(b, s, d, c);
 }
 
-// error ... for a line that did not parse (parser.hpp).
-template <typename T, usize C>
-void format_parse_error(LineBuffer<C>& b, const ParseResult<T>& r) {
+// error ... for a line that did not parse, in any grammar: `Result` is the grammar's parse
+// result (status and a ParseError of the same fields as parser.hpp's), `Words` names its
+// commands: static FlashText word(usize) and args(usize), indexed by the verb.
+template <typename Words, typename Result, usize C>
+void put_parse_error(LineBuffer<C>& b, const Result& r) {
   const Texts& x = texts();
-  const ParseError& e = r.error;
+  const auto& e = r.error;
   put_error_head(b, r.status);
   switch (e.problem) {
     case ParseProblem::NoCommand:
@@ -85,16 +87,16 @@ void format_parse_error(LineBuffer<C>& b, const ParseResult<T>& r) {
     case ParseProblem::ArgCount: {
       const usize v = static_cast<usize>(e.verb);
       const bool one = flash_char(e.expected.p) == '1' && flash_char(e.expected.p + 1) == '\0';
-      b.put(command_word(v));
+      b.put(Words::word(v));
       b.put(x.takes);
       b.put(e.expected);
       b.put(one ? x.argument_comma : x.arguments_comma);
       b.put_uint(e.given);
       b.put(x.given_open);
-      b.put(command_word(v));
-      if (!is_empty(command_args(v))) {
+      b.put(Words::word(v));
+      if (!is_empty(Words::args(v))) {
         b.put(' ');
-        b.put(command_args(v));
+        b.put(Words::args(v));
       }
       b.put(')');
       return;
@@ -102,7 +104,7 @@ void format_parse_error(LineBuffer<C>& b, const ParseResult<T>& r) {
     case ParseProblem::NotANumber:
     case ParseProblem::NotInDomain:
     case ParseProblem::BadName:
-      b.put(verb_word(e.verb));
+      b.put(Words::word(static_cast<usize>(e.verb)));
       b.put(' ');
       b.put(e.what);
       b.put(':');
@@ -121,6 +123,18 @@ void format_parse_error(LineBuffer<C>& b, const ParseResult<T>& r) {
       break;
   }
   b.put(x.not_understood);
+}
+
+// The worm arm's command words (commands.hpp), for put_parse_error.
+struct WormWords {
+  static FlashText word(usize i) { return command_word(i); }
+  static FlashText args(usize i) { return command_args(i); }
+};
+
+// error ... for a line that did not parse (parser.hpp).
+template <typename T, usize C>
+void format_parse_error(LineBuffer<C>& b, const ParseResult<T>& r) {
+  put_parse_error<WormWords>(b, r);
 }
 
 // error ... for a line the reader discarded (line_reader.hpp).

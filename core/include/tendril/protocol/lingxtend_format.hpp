@@ -219,59 +219,16 @@ void format_event(LineBuffer<C>& b, const Event<T>& e, const char* arm, const ch
   b.put(x.unknown);
 }
 
+// The LingXtend arm's command words (lingxtend_commands.hpp), for put_parse_error (format.hpp).
+struct LxWords {
+  static FlashText word(usize i) { return command_word(i); }
+  static FlashText args(usize i) { return command_args(i); }
+};
+
 // error ... for a line that did not parse.
 template <typename T, usize C>
 void format_parse_error(LineBuffer<C>& b, const ParseResult<T>& r) {
-  const Texts& x = texts();
-  const ParseError& e = r.error;
-  put_error_head(b, r.status);
-  switch (e.problem) {
-    case ParseProblem::NoCommand:
-      b.put(x.no_command);
-      return;
-    case ParseProblem::UnknownVerb:
-      put_quoted(b, e.token, e.token_len);
-      b.put(x.is_not_a_command);
-      return;
-    case ParseProblem::ArgCount: {
-      const usize v = static_cast<usize>(e.verb);
-      const bool one = flash_char(e.expected.p) == '1' && flash_char(e.expected.p + 1) == '\0';
-      b.put(command_word(v));
-      b.put(x.takes);
-      b.put(e.expected);
-      b.put(one ? x.argument_comma : x.arguments_comma);
-      b.put_uint(e.given);
-      b.put(x.given_open);
-      b.put(command_word(v));
-      if (!is_empty(command_args(v))) {
-        b.put(' ');
-        b.put(command_args(v));
-      }
-      b.put(')');
-      return;
-    }
-    case ParseProblem::NotANumber:
-    case ParseProblem::NotInDomain:
-    case ParseProblem::BadName:
-      b.put(verb_word(e.verb));
-      b.put(' ');
-      b.put(e.what);
-      b.put(':');
-      b.put(' ');
-      put_quoted(b, e.token, e.token_len);
-      if (e.problem == ParseProblem::NotANumber) {
-        b.put(x.is_not_a_number);
-      } else if (e.problem == ParseProblem::BadName) {
-        b.put(x.is_not_a_parameter);
-      } else {
-        b.put(x.is_not);
-        b.put(e.expected);
-      }
-      return;
-    case ParseProblem::None:
-      break;
-  }
-  b.put(x.not_understood);
+  protocol::put_parse_error<LxWords>(b, r);
 }
 
 // Lines `help` sends: one per command, then one per real-time byte.
