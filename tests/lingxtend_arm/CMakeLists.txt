@@ -9,4 +9,4 @@ tendril_add_test(lingxtend_experiments_test
 # The paper's A -> B tracking test on the virtual arm, the latency compensation on and off.
 tendril_add_test(lingxtend_arm_tracking_test
   SOURCES lingxtend_tracking_test.cpp
-  LIBS tendril::sim_lingxtend_arm)
+  LIBS tendril::sim_lingxtend_arm tendril::lingxtend_experiments)

@@ -13,6 +13,7 @@
 #include <string>
 
 #include "tendril/arms/lingxtend.hpp"
+#include "tendril/host/experiments/lingxtend.hpp"
 #include "tendril/sim/virtual_lingxtend.hpp"
 
 namespace tendril::sim::test {
@@ -25,18 +26,12 @@ constexpr double k_a[3] = {0.3, 0.2, 0.4};
 constexpr double k_b[3] = {0.58, 0.2, 0.4};
 constexpr double k_b_diagonal[3] = {0.5, 0.32, 0.33};
 
+// Distance (mm) of the tip p (m) from the segment a-b: the experiments' own measure.
 double from_line_mm(const Vec3<double>& p, const double (&a)[3], const double (&b)[3]) {
-  double ab[3], ap[3], l2 = 0, t = 0;
-  for (int i = 0; i < 3; ++i) {
-    ab[i] = b[i] - a[i];
-    ap[i] = p[i] - a[i];
-    l2 += ab[i] * ab[i];
-    t += ap[i] * ab[i];
-  }
-  t = std::fmin(1.0, std::fmax(0.0, t / l2));
-  double d2 = 0;
-  for (int i = 0; i < 3; ++i) d2 += std::pow(ap[i] - t * ab[i], 2);
-  return 1000 * std::sqrt(d2);
+  using host::experiments::Vec3d;
+  return 1000 * host::experiments::lx::distance_to_segment(Vec3d{p[0], p[1], p[2]},
+                                                           Vec3d{a[0], a[1], a[2]},
+                                                           Vec3d{b[0], b[1], b[2]});
 }
 
 // The last line of the output after `line`, running up to 0.2 s for it.
