@@ -15,7 +15,8 @@ add_library(tendril_hil STATIC
   src/mega_board.cpp
   src/cycle_monitor.cpp
   src/mega_arm.cpp
-  src/cycle_budget.cpp)
+  src/cycle_budget.cpp
+  src/z_clobber_scan.cpp)
 target_include_directories(tendril_hil PUBLIC include ${PROJECT_SOURCE_DIR}/firmware/avr)
 target_include_directories(tendril_hil PRIVATE ${SIMAVR_INCLUDE_DIR})
 target_link_libraries(tendril_hil PUBLIC tendril::plant tendril::host tendril::core

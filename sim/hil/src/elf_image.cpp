@@ -71,6 +71,11 @@ ElfImage::ElfImage(const std::string& path) : path_(path) {
     for (std::size_t i = 0; i < shnum; ++i) {
       ElfSection s{c_string_at(b, names_off + sh(i, 0)), sh(i, 12), sh(i, 20)};
       if (!s.name.empty()) sections_.push_back(s);
+      if (s.name == ".text" && s.address == 0) {
+        const std::uint32_t off = sh(i, 16);
+        if (off + s.size > b.size()) throw std::out_of_range(".text");
+        text_.assign(b.begin() + off, b.begin() + off + s.size);
+      }
       if (sh(i, 4) != k_sht_symtab) continue;
       const std::uint32_t off = sh(i, 16), size = sh(i, 20), link = sh(i, 24), entsize = sh(i, 36);
       const std::uint32_t strings = sh(link, 16);

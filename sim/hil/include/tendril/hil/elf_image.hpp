@@ -44,6 +44,8 @@ class ElfImage {
   const std::string& path() const { return path_; }
   const std::vector<ElfSection>& sections() const { return sections_; }
   const std::vector<ElfSymbol>& symbols() const { return symbols_; }
+  // The bytes of .text as linked (flash from address 0), for scanning the code.
+  const std::vector<std::uint8_t>& text() const { return text_; }
   ImageSize size() const;
 
   // The symbol whose demangled name is exactly `name`, or the first one starting with it.
@@ -62,6 +64,7 @@ class ElfImage {
   std::string path_;
   std::vector<ElfSection> sections_;
   std::vector<ElfSymbol> symbols_;
+  std::vector<std::uint8_t> text_;
   std::vector<const ElfSymbol*> functions_;  // sorted by address
 };
 
