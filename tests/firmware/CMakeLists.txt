@@ -6,7 +6,7 @@ endif()
 tendril_add_test(firmware_hil_test
                  SOURCES firmware_image_test.cpp firmware_scenario_test.cpp
                          firmware_watchdog_test.cpp firmware_eeprom_test.cpp
-                         firmware_timing_test.cpp
+                         firmware_timing_test.cpp firmware_texts_test.cpp
                  LIBS tendril::hil)
 
 # tendril-hil on a pty with the tendril CLI as the host (real time, a few seconds).

@@ -1,7 +1,7 @@
 # Tests of the line protocol (core/include/tendril/protocol).
 tendril_add_test(protocol_test
                  SOURCES number_test.cpp line_reader_test.cpp parser_test.cpp format_test.cpp
-                         session_test.cpp)
+                         session_test.cpp status_name_test.cpp)
 
 # The LingXtend grammar's parser and its error lines (the session with the LingXtend
 # controller is tested in tests/controller/lingxtend_state_test.cpp).

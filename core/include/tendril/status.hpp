@@ -4,6 +4,7 @@
 #pragma once
 
 #include "tendril/port/types.hpp"
+#include "tendril/protocol/flash.hpp"
 
 namespace tendril {
 
@@ -53,42 +54,156 @@ enum class Status : u16 {
   MalformedFrame = 603,  // a frame that does not parse
 };
 
-// Short snake_case name of a code, for logs and machine-readable output.
-constexpr const char* status_name(Status s) {
-  return s == Status::Ok                   ? "ok"
-         : s == Status::InvalidArgument    ? "invalid_argument"
-         : s == Status::ConstraintViolated ? "constraint_violated"
-         : s == Status::OutOfReach         ? "out_of_reach"
-         : s == Status::JointLimit         ? "joint_limit"
-         : s == Status::Singular           ? "singular"
-         : s == Status::Infeasible         ? "infeasible"
-         : s == Status::UnknownCommand     ? "unknown_command"
-         : s == Status::BadChecksum        ? "bad_checksum"
-         : s == Status::LineTooLong        ? "line_too_long"
-         : s == Status::QueueFull          ? "queue_full"
-         : s == Status::NotAllowed         ? "not_allowed"
-         : s == Status::NotCalibrated      ? "not_calibrated"
-         : s == Status::UnknownParameter   ? "unknown_parameter"
-         : s == Status::AlarmLatched       ? "alarm_latched"
-         : s == Status::EmergencyStop      ? "emergency_stop"
-         : s == Status::SoftLimit          ? "soft_limit"
-         : s == Status::SpeedLimit         ? "speed_limit"
-         : s == Status::FollowingError     ? "following_error"
-         : s == Status::Stall              ? "stall"
-         : s == Status::Collision          ? "collision"
-         : s == Status::LinkTimeout        ? "link_timeout"
-         : s == Status::ParamsCorrupt      ? "params_corrupt"
-         : s == Status::ParamsVersion      ? "params_version"
-         : s == Status::EncoderImplausible ? "encoder_implausible"
-         : s == Status::LoopOverrun        ? "loop_overrun"
-         : s == Status::WatchdogReset      ? "watchdog_reset"
-         : s == Status::ServoTimeout       ? "servo_timeout"
-         : s == Status::ServoFault         ? "servo_fault"
-         : s == Status::BusOverload        ? "bus_overload"
-         : s == Status::MalformedFrame     ? "malformed_frame"
-                                           : "unknown";
+constexpr u16 status_code(Status s) {
+  return static_cast<u16>(s);
 }
 
-constexpr u16 status_code(Status s) { return static_cast<u16>(s); }
+// The names, each once, as the characters of one table in program memory on the AVR. Every
+// field is exactly its name and NUL (the compiler refuses a shorter field; a longer one would
+// only waste flash, which tests/protocol/status_name_test.cpp catches), so the table costs no
+// more flash than the literals it replaces.
+struct StatusNames {
+  char ok[3];
+  char invalid_argument[17];
+  char constraint_violated[20];
+  char out_of_reach[13];
+  char joint_limit[12];
+  char singular[9];
+  char infeasible[11];
+  char unknown_command[16];
+  char bad_checksum[13];
+  char line_too_long[14];
+  char queue_full[11];
+  char not_allowed[12];
+  char not_calibrated[15];
+  char unknown_parameter[18];
+  char alarm_latched[14];
+  char emergency_stop[15];
+  char soft_limit[11];
+  char speed_limit[12];
+  char following_error[16];
+  char stall[6];
+  char collision[10];
+  char link_timeout[13];
+  char params_corrupt[15];
+  char params_version[15];
+  char encoder_implausible[20];
+  char loop_overrun[13];
+  char watchdog_reset[15];
+  char servo_timeout[14];
+  char servo_fault[12];
+  char bus_overload[13];
+  char malformed_frame[16];
+  char unknown[8];
+};
+
+// A code and its name (a pointer into StatusNames).
+struct StatusEntry {
+  u16 code;
+  const char* name;
+};
+
+constexpr usize k_status_count = 31;
+
+// The codes in the order of the enum, with their names. On the AVR both tables are in program
+// memory: read an entry through protocol::flash_copy(), a name through protocol::flash_char().
+inline const StatusEntry& status_entry(usize i) {
+  static const StatusNames t
+#if defined(__AVR__)
+      __attribute__((section(".progmem.data.tendril_status_names")))
+#endif
+      = {
+          "ok",
+          "invalid_argument",
+          "constraint_violated",
+          "out_of_reach",
+          "joint_limit",
+          "singular",
+          "infeasible",
+          "unknown_command",
+          "bad_checksum",
+          "line_too_long",
+          "queue_full",
+          "not_allowed",
+          "not_calibrated",
+          "unknown_parameter",
+          "alarm_latched",
+          "emergency_stop",
+          "soft_limit",
+          "speed_limit",
+          "following_error",
+          "stall",
+          "collision",
+          "link_timeout",
+          "params_corrupt",
+          "params_version",
+          "encoder_implausible",
+          "loop_overrun",
+          "watchdog_reset",
+          "servo_timeout",
+          "servo_fault",
+          "bus_overload",
+          "malformed_frame",
+          "unknown",
+      };
+  static const StatusEntry table[k_status_count + 1]
+#if defined(__AVR__)
+      __attribute__((section(".progmem.data.tendril_status_table")))
+#endif
+      = {
+          {status_code(Status::Ok), t.ok},
+          {status_code(Status::InvalidArgument), t.invalid_argument},
+          {status_code(Status::ConstraintViolated), t.constraint_violated},
+          {status_code(Status::OutOfReach), t.out_of_reach},
+          {status_code(Status::JointLimit), t.joint_limit},
+          {status_code(Status::Singular), t.singular},
+          {status_code(Status::Infeasible), t.infeasible},
+          {status_code(Status::UnknownCommand), t.unknown_command},
+          {status_code(Status::BadChecksum), t.bad_checksum},
+          {status_code(Status::LineTooLong), t.line_too_long},
+          {status_code(Status::QueueFull), t.queue_full},
+          {status_code(Status::NotAllowed), t.not_allowed},
+          {status_code(Status::NotCalibrated), t.not_calibrated},
+          {status_code(Status::UnknownParameter), t.unknown_parameter},
+          {status_code(Status::AlarmLatched), t.alarm_latched},
+          {status_code(Status::EmergencyStop), t.emergency_stop},
+          {status_code(Status::SoftLimit), t.soft_limit},
+          {status_code(Status::SpeedLimit), t.speed_limit},
+          {status_code(Status::FollowingError), t.following_error},
+          {status_code(Status::Stall), t.stall},
+          {status_code(Status::Collision), t.collision},
+          {status_code(Status::LinkTimeout), t.link_timeout},
+          {status_code(Status::ParamsCorrupt), t.params_corrupt},
+          {status_code(Status::ParamsVersion), t.params_version},
+          {status_code(Status::EncoderImplausible), t.encoder_implausible},
+          {status_code(Status::LoopOverrun), t.loop_overrun},
+          {status_code(Status::WatchdogReset), t.watchdog_reset},
+          {status_code(Status::ServoTimeout), t.servo_timeout},
+          {status_code(Status::ServoFault), t.servo_fault},
+          {status_code(Status::BusOverload), t.bus_overload},
+          {status_code(Status::MalformedFrame), t.malformed_frame},
+          {0xffff, t.unknown},  // any other value
+      };
+  return table[i < k_status_count ? i : k_status_count];
+}
+
+// Short snake_case name of a code, for logs and machine-readable output; "unknown" for a value
+// that is not a code.
+//
+// The result points into the table above, which is in program memory on the AVR (its 8 KiB of
+// RAM would otherwise hold a copy of every name): there, read it only through
+// protocol::flash_char() — the core's printers take protocol::status_text() (error_text.hpp),
+// the same pointer typed as FlashText, which LineBuffer::put() reads from program memory. On the
+// host the table is an ordinary constant and the result an ordinary string, as the host's many
+// callers (CLI, logs, tests) use it; that is why this stays a `const char*` rather than a
+// FlashText, which would make every one of them unwrap it.
+inline const char* status_name(Status s) {
+  const u16 code = status_code(s);
+  usize i = 0;
+  for (; i < k_status_count; ++i) {
+    if (protocol::flash_copy(status_entry(i)).code == code) break;
+  }
+  return protocol::flash_copy(status_entry(i)).name;
+}
 
 }  // namespace tendril

@@ -18,6 +18,7 @@
 #include "tendril/arms/worm3dof_model.hpp"
 #include "tendril/port/math.hpp"
 #include "tendril/port/types.hpp"
+#include "tendril/protocol/flash.hpp"
 #include "tendril/protocol/text.hpp"
 
 namespace tendril {
@@ -83,6 +84,88 @@ constexpr usize k_param_count = static_cast<usize>(ParamId::Count);
 constexpr u8 k_param_any_state = 1;  // settable while the arm moves (else: only at rest)
 constexpr u8 k_param_integer = 2;    // the value must be a whole number
 
+// The names of the parameters, in table order, and their units, each once: the characters of
+// two tables in program memory on the AVR. Every field is exactly its text and NUL
+// (tests/controller/param_names_test.cpp checks it), so the tables cost no more flash than the
+// literals they replace.
+struct ParamNames {
+  char pid1_kp[8];
+  char pid1_ki[8];
+  char pid1_kd[8];
+  char pid1_kff[9];
+  char pid1_limit_v[13];
+  char pid2_kp[8];
+  char pid2_ki[8];
+  char pid2_kd[8];
+  char pid2_kff[9];
+  char pid2_limit_v[13];
+  char pid3_kp[8];
+  char pid3_ki[8];
+  char pid3_kd[8];
+  char pid3_kff[9];
+  char pid3_limit_v[13];
+  char pid_tf_ms[10];
+  char controller[11];
+  char loop_hz[8];
+  char j1_min_deg[11];
+  char j1_max_deg[11];
+  char j2_min_deg[11];
+  char j2_max_deg[11];
+  char j3_min_deg[11];
+  char j3_max_deg[11];
+  char soft_margin_deg[16];
+  char speed_mm_s[11];
+  char max_speed_mm_s[15];
+  char reduced_speed_mm_s[19];
+  char joint_speed_deg_s[18];
+  char path_accel_mm_s2[17];
+  char path_jerk_mm_s3[16];
+  char axis_accel_deg_s2[18];
+  char axis_jerk_deg_s3[17];
+  char follow_err_deg[15];
+  char in_position_deg[16];
+  char settle_ms[10];
+  char speed_tol_pct[14];
+  char stall_duty_pct[15];
+  char stall_ms[9];
+  char collision_v[12];
+  char collision_ms[13];
+  char current_sense[14];
+  char motor_r_ohm[12];
+  char motor_tau_ms[13];
+  char link_timeout_ms[16];
+  char gripper_open_us[16];
+  char gripper_close_us[17];
+  char jog_duty_pct[13];
+};
+
+struct ParamUnits {
+  char v_per_deg[6];    // "V/deg"
+  char v_per_deg_s[8];  // "V/deg/s"
+  char v_s_per_deg[8];  // "V*s/deg"
+  char volt[2];         // "V"
+  char ms[3];           // "ms"
+  char none[1];         // ""
+  char hz[3];           // "Hz"
+  char deg[4];          // "deg"
+  char mm_s[5];         // "mm/s"
+  char deg_s[6];        // "deg/s"
+  char mm_s2[7];        // "mm/s^2"
+  char mm_s3[7];        // "mm/s^3"
+  char deg_s2[8];       // "deg/s^2"
+  char deg_s3[8];       // "deg/s^3"
+  char percent[2];      // "%"
+  char ohm[4];          // "ohm"
+  char us[3];           // "us"
+};
+
+// A parameter: its name and unit are pointers into the tables above.
+//
+// On the AVR those tables are in program memory (8 KiB of RAM would otherwise hold their 670
+// bytes of names and units): name and unit are read only through protocol::flash_char() (as
+// protocol::FlashText, which the protocol's printers take, text.hpp; find_param_id() below
+// compares with them so). On the host they are ordinary strings, and host code uses them as
+// `const char*` as before; that is why they are not typed FlashText.
 struct ParamDesc {
   const char* name;
   const char* unit;
@@ -93,87 +176,96 @@ struct ParamDesc {
 };
 
 // The table. Joint-limit rows carry placeholders: param_bounds() takes them from the model.
-// On the AVR the table is in program memory (833 bytes of RAM otherwise; the strings it
-// points to stay in RAM) and an entry is copied out of it.
+// On the AVR the table is in program memory (833 bytes of RAM otherwise) and an entry is
+// copied out of it.
 inline ParamDesc param_desc(ParamId id) {
+  static const ParamNames n
+#if defined(__AVR__)
+      __attribute__((section(".progmem.data.tendril_param_names")))
+#endif
+      = {
+          "pid1_kp",           "pid1_ki",          "pid1_kd",          "pid1_kff",
+          "pid1_limit_v",      "pid2_kp",          "pid2_ki",          "pid2_kd",
+          "pid2_kff",          "pid2_limit_v",     "pid3_kp",          "pid3_ki",
+          "pid3_kd",           "pid3_kff",         "pid3_limit_v",     "pid_tf_ms",
+          "controller",        "loop_hz",          "j1_min_deg",       "j1_max_deg",
+          "j2_min_deg",        "j2_max_deg",       "j3_min_deg",       "j3_max_deg",
+          "soft_margin_deg",   "speed_mm_s",       "max_speed_mm_s",   "reduced_speed_mm_s",
+          "joint_speed_deg_s", "path_accel_mm_s2", "path_jerk_mm_s3",  "axis_accel_deg_s2",
+          "axis_jerk_deg_s3",  "follow_err_deg",   "in_position_deg",  "settle_ms",
+          "speed_tol_pct",     "stall_duty_pct",   "stall_ms",         "collision_v",
+          "collision_ms",      "current_sense",    "motor_r_ohm",      "motor_tau_ms",
+          "link_timeout_ms",   "gripper_open_us",  "gripper_close_us", "jog_duty_pct",
+      };
+  static const ParamUnits u
+#if defined(__AVR__)
+      __attribute__((section(".progmem.data.tendril_param_units")))
+#endif
+      = {
+          "V/deg", "V/deg/s", "V*s/deg", "V",       "ms",      "",  "Hz",  "deg", "mm/s",
+          "deg/s", "mm/s^2",  "mm/s^3",  "deg/s^2", "deg/s^3", "%", "ohm", "us",
+      };
   static const ParamDesc table[k_param_count]
 #if defined(__AVR__)
       __attribute__((section(".progmem.data.tendril_params")))
 #endif
       = {
-      {"pid1_kp", "V/deg", 20.0f, 0.0f, 100.0f, k_param_any_state},
-      {"pid1_ki", "V/deg/s", 100.0f, 0.0f, 1000.0f, k_param_any_state},
-      {"pid1_kd", "V*s/deg", 0.1f, 0.0f, 10.0f, k_param_any_state},
-      {"pid1_kff", "V*s/deg", 0.34f, 0.0f, 10.0f, k_param_any_state},
-      {"pid1_limit_v", "V", 22.0f, 0.0f, 22.0f, k_param_any_state},
-      {"pid2_kp", "V/deg", 20.0f, 0.0f, 100.0f, k_param_any_state},
-      {"pid2_ki", "V/deg/s", 100.0f, 0.0f, 1000.0f, k_param_any_state},
-      {"pid2_kd", "V*s/deg", 0.1f, 0.0f, 10.0f, k_param_any_state},
-      {"pid2_kff", "V*s/deg", 0.34f, 0.0f, 10.0f, k_param_any_state},
-      {"pid2_limit_v", "V", 22.0f, 0.0f, 22.0f, k_param_any_state},
-      {"pid3_kp", "V/deg", 20.0f, 0.0f, 100.0f, k_param_any_state},
-      {"pid3_ki", "V/deg/s", 100.0f, 0.0f, 1000.0f, k_param_any_state},
-      {"pid3_kd", "V*s/deg", 0.1f, 0.0f, 10.0f, k_param_any_state},
-      {"pid3_kff", "V*s/deg", 0.34f, 0.0f, 10.0f, k_param_any_state},
-      {"pid3_limit_v", "V", 22.0f, 0.0f, 22.0f, k_param_any_state},
-      {"pid_tf_ms", "ms", 2.0f, 0.0f, 100.0f, k_param_any_state},
-      {"controller", "", 0.0f, 0.0f, 1.0f, k_param_integer},
-      {"loop_hz", "Hz", 1000.0f, 50.0f, 2000.0f, k_param_integer},
-      {"j1_min_deg", "deg", 0.0f, 0.0f, 0.0f, 0},
-      {"j1_max_deg", "deg", 0.0f, 0.0f, 0.0f, 0},
-      {"j2_min_deg", "deg", 0.0f, 0.0f, 0.0f, 0},
-      {"j2_max_deg", "deg", 0.0f, 0.0f, 0.0f, 0},
-      {"j3_min_deg", "deg", 0.0f, 0.0f, 0.0f, 0},
-      {"j3_max_deg", "deg", 0.0f, 0.0f, 0.0f, 0},
-      {"soft_margin_deg", "deg", 1.0f, 0.0f, 10.0f, k_param_any_state},
-      {"speed_mm_s", "mm/s", 100.0f, 1.0f, 1500.0f, k_param_any_state},
-      {"max_speed_mm_s", "mm/s", 1000.0f, 10.0f, 1500.0f, 0},
-      {"reduced_speed_mm_s", "mm/s", 250.0f, 10.0f, 250.0f, 0},
-      {"joint_speed_deg_s", "deg/s", 50.0f, 1.0f, 100.0f, k_param_any_state},
-      {"path_accel_mm_s2", "mm/s^2", 2000.0f, 100.0f, 10000.0f, 0},
-      {"path_jerk_mm_s3", "mm/s^3", 20000.0f, 1000.0f, 200000.0f, 0},
-      {"axis_accel_deg_s2", "deg/s^2", 600.0f, 10.0f, 3000.0f, 0},
-      {"axis_jerk_deg_s3", "deg/s^3", 6000.0f, 100.0f, 60000.0f, 0},
-      {"follow_err_deg", "deg", 5.0f, 0.1f, 90.0f, k_param_any_state},
-      {"in_position_deg", "deg", 0.05f, 0.01f, 5.0f, k_param_any_state},
-      {"settle_ms", "ms", 1000.0f, 0.0f, 10000.0f, k_param_any_state},
-      {"speed_tol_pct", "%", 10.0f, 0.0f, 100.0f, k_param_any_state},
-      {"stall_duty_pct", "%", 50.0f, 5.0f, 100.0f, k_param_any_state},
-      {"stall_ms", "ms", 250.0f, 10.0f, 5000.0f, k_param_any_state},
-      {"collision_v", "V", 5.0f, 0.5f, 44.0f, k_param_any_state},
-      {"collision_ms", "ms", 5.0f, 0.0f, 100.0f, k_param_any_state},
-      {"current_sense", "", 0.0f, 0.0f, 1.0f, k_param_integer | k_param_any_state},
-      {"motor_r_ohm", "ohm", 4.4f, 0.1f, 100.0f, k_param_any_state},
-      {"motor_tau_ms", "ms", 9.0f, 0.0f, 1000.0f, k_param_any_state},
-      {"link_timeout_ms", "ms", 1000.0f, 0.0f, 60000.0f, k_param_integer | k_param_any_state},
-      {"gripper_open_us", "us", 2000.0f, 500.0f, 2500.0f, k_param_integer | k_param_any_state},
-      {"gripper_close_us", "us", 1000.0f, 500.0f, 2500.0f, k_param_integer | k_param_any_state},
-      {"jog_duty_pct", "%", 50.0f, 1.0f, 100.0f, k_param_any_state},
-  };
-#if defined(__AVR__)
-  ParamDesc d;
-  const char* src = reinterpret_cast<const char*>(&table[static_cast<usize>(id)]);
-  char* dst = reinterpret_cast<char*>(&d);
-  for (usize i = 0; i < sizeof(ParamDesc); ++i) dst[i] = protocol::flash_char(src + i);
-  return d;
-#else
-  return table[static_cast<usize>(id)];
-#endif
+          {n.pid1_kp, u.v_per_deg, 20.0f, 0.0f, 100.0f, k_param_any_state},
+          {n.pid1_ki, u.v_per_deg_s, 100.0f, 0.0f, 1000.0f, k_param_any_state},
+          {n.pid1_kd, u.v_s_per_deg, 0.1f, 0.0f, 10.0f, k_param_any_state},
+          {n.pid1_kff, u.v_s_per_deg, 0.34f, 0.0f, 10.0f, k_param_any_state},
+          {n.pid1_limit_v, u.volt, 22.0f, 0.0f, 22.0f, k_param_any_state},
+          {n.pid2_kp, u.v_per_deg, 20.0f, 0.0f, 100.0f, k_param_any_state},
+          {n.pid2_ki, u.v_per_deg_s, 100.0f, 0.0f, 1000.0f, k_param_any_state},
+          {n.pid2_kd, u.v_s_per_deg, 0.1f, 0.0f, 10.0f, k_param_any_state},
+          {n.pid2_kff, u.v_s_per_deg, 0.34f, 0.0f, 10.0f, k_param_any_state},
+          {n.pid2_limit_v, u.volt, 22.0f, 0.0f, 22.0f, k_param_any_state},
+          {n.pid3_kp, u.v_per_deg, 20.0f, 0.0f, 100.0f, k_param_any_state},
+          {n.pid3_ki, u.v_per_deg_s, 100.0f, 0.0f, 1000.0f, k_param_any_state},
+          {n.pid3_kd, u.v_s_per_deg, 0.1f, 0.0f, 10.0f, k_param_any_state},
+          {n.pid3_kff, u.v_s_per_deg, 0.34f, 0.0f, 10.0f, k_param_any_state},
+          {n.pid3_limit_v, u.volt, 22.0f, 0.0f, 22.0f, k_param_any_state},
+          {n.pid_tf_ms, u.ms, 2.0f, 0.0f, 100.0f, k_param_any_state},
+          {n.controller, u.none, 0.0f, 0.0f, 1.0f, k_param_integer},
+          {n.loop_hz, u.hz, 1000.0f, 50.0f, 2000.0f, k_param_integer},
+          {n.j1_min_deg, u.deg, 0.0f, 0.0f, 0.0f, 0},
+          {n.j1_max_deg, u.deg, 0.0f, 0.0f, 0.0f, 0},
+          {n.j2_min_deg, u.deg, 0.0f, 0.0f, 0.0f, 0},
+          {n.j2_max_deg, u.deg, 0.0f, 0.0f, 0.0f, 0},
+          {n.j3_min_deg, u.deg, 0.0f, 0.0f, 0.0f, 0},
+          {n.j3_max_deg, u.deg, 0.0f, 0.0f, 0.0f, 0},
+          {n.soft_margin_deg, u.deg, 1.0f, 0.0f, 10.0f, k_param_any_state},
+          {n.speed_mm_s, u.mm_s, 100.0f, 1.0f, 1500.0f, k_param_any_state},
+          {n.max_speed_mm_s, u.mm_s, 1000.0f, 10.0f, 1500.0f, 0},
+          {n.reduced_speed_mm_s, u.mm_s, 250.0f, 10.0f, 250.0f, 0},
+          {n.joint_speed_deg_s, u.deg_s, 50.0f, 1.0f, 100.0f, k_param_any_state},
+          {n.path_accel_mm_s2, u.mm_s2, 2000.0f, 100.0f, 10000.0f, 0},
+          {n.path_jerk_mm_s3, u.mm_s3, 20000.0f, 1000.0f, 200000.0f, 0},
+          {n.axis_accel_deg_s2, u.deg_s2, 600.0f, 10.0f, 3000.0f, 0},
+          {n.axis_jerk_deg_s3, u.deg_s3, 6000.0f, 100.0f, 60000.0f, 0},
+          {n.follow_err_deg, u.deg, 5.0f, 0.1f, 90.0f, k_param_any_state},
+          {n.in_position_deg, u.deg, 0.05f, 0.01f, 5.0f, k_param_any_state},
+          {n.settle_ms, u.ms, 1000.0f, 0.0f, 10000.0f, k_param_any_state},
+          {n.speed_tol_pct, u.percent, 10.0f, 0.0f, 100.0f, k_param_any_state},
+          {n.stall_duty_pct, u.percent, 50.0f, 5.0f, 100.0f, k_param_any_state},
+          {n.stall_ms, u.ms, 250.0f, 10.0f, 5000.0f, k_param_any_state},
+          {n.collision_v, u.volt, 5.0f, 0.5f, 44.0f, k_param_any_state},
+          {n.collision_ms, u.ms, 5.0f, 0.0f, 100.0f, k_param_any_state},
+          {n.current_sense, u.none, 0.0f, 0.0f, 1.0f, k_param_integer | k_param_any_state},
+          {n.motor_r_ohm, u.ohm, 4.4f, 0.1f, 100.0f, k_param_any_state},
+          {n.motor_tau_ms, u.ms, 9.0f, 0.0f, 1000.0f, k_param_any_state},
+          {n.link_timeout_ms, u.ms, 1000.0f, 0.0f, 60000.0f, k_param_integer | k_param_any_state},
+          {n.gripper_open_us, u.us, 2000.0f, 500.0f, 2500.0f, k_param_integer | k_param_any_state},
+          {n.gripper_close_us, u.us, 1000.0f, 500.0f, 2500.0f, k_param_integer | k_param_any_state},
+          {n.jog_duty_pct, u.percent, 50.0f, 1.0f, 100.0f, k_param_any_state},
+      };
+  return protocol::flash_copy(table[static_cast<usize>(id)]);
 }
 
-// Name comparison without the standard library.
-inline bool same_name(const char* a, const char* b) {
-  while (*a != 0 && *a == *b) {
-    ++a;
-    ++b;
-  }
-  return *a == *b;
-}
-
-// The id of a parameter name; false if there is none.
+// The id of a parameter name (NUL-terminated, in RAM); false if there is none.
 inline bool find_param_id(const char* name, ParamId& out) {
   for (usize i = 0; i < k_param_count; ++i) {
-    if (same_name(param_desc(static_cast<ParamId>(i)).name, name)) {
+    if (protocol::same_text(name, protocol::FlashText{param_desc(static_cast<ParamId>(i)).name})) {
       out = static_cast<ParamId>(i);
       return true;
     }

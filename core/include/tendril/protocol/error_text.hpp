@@ -45,8 +45,8 @@ template <typename T, typename V = Verb>
 struct ErrorContext {
   bool has_request;  // the failure answers a parsed request (not an alarm event)
   V verb;            // its command
-  const char* name;  // get/set: the parameter's name ("" otherwise)
-  bool has_param;    // set: `param` holds the parameter's unit and range
+  const char* name;  // get/set: the parameter's name as sent, in RAM ("" otherwise)
+  bool has_param;    // set: `param` holds the parameter's unit and range (messages.hpp)
   ParamInfo<T> param;
   T value;         // set: the value sent
   State state;     // the controller's state when it answered
@@ -59,12 +59,18 @@ inline const Word& state_word(State s) {
   return texts().states[i < 7 ? i : 0];
 }
 
+// The name of a code (status.hpp) as the text in program memory it is on the AVR: what the
+// printers put, never status_name() itself.
+inline FlashText status_text(Status s) {
+  return FlashText{status_name(s)};
+}
+
 // `error CODE NAME: ` (or the same after `event alarm `).
 template <usize C>
 void put_code_head(LineBuffer<C>& b, Status s) {
   b.put_uint(status_code(s));
   b.put(' ');
-  b.put(status_name(s));
+  b.put(status_text(s));
   b.put(':');
   b.put(' ');
 }
@@ -144,9 +150,9 @@ void put_detail_message(LineBuffer<C>& b, Status s, const Detail<T>& d,
         b.put(x.comma);
         put_number(b, c.param.max);
         b.put(']');
-        if (c.param.unit != nullptr && c.param.unit[0] != '\0') {
+        if (c.param.unit != nullptr && !is_empty(FlashText{c.param.unit})) {
           b.put(' ');
-          b.put(c.param.unit);
+          b.put(FlashText{c.param.unit});
         }
         return;
       }
@@ -226,7 +232,7 @@ void put_detail_message(LineBuffer<C>& b, Status s, const Detail<T>& d,
       b.put(x.refused_alarm);
       b.put_uint(status_code(c.latched));
       b.put(' ');
-      b.put(status_name(c.latched));
+      b.put(status_text(c.latched));
       b.put(x.latched_clear);
       return;
     case Status::EmergencyStop:

@@ -211,7 +211,7 @@ void format_status(LineBuffer<C>& b, const StatusReport<T>& s) {
   if (s.fault == Status::Ok) {
     b.put(x.none);
   } else {
-    b.put(status_name(s.fault));
+    b.put(status_text(s.fault));
   }
   put_key(b, x.key_queue);
   b.put_uint(s.queued);
@@ -224,8 +224,10 @@ void format_status(LineBuffer<C>& b, const StatusReport<T>& s) {
 }
 
 // event motion_complete | event alarm CODE NAME: MESSAGE | event boot ARM VERSION [...]
-template <typename T, usize C>
-void format_event(LineBuffer<C>& b, const Event<T>& e, const char* arm, const char* version) {
+// `Str` (arm and version) is `const char*` for strings in RAM or FlashText for strings in
+// program memory, as the device returns them.
+template <typename T, usize C, typename Str>
+void format_event(LineBuffer<C>& b, const Event<T>& e, Str arm, Str version) {
   const Texts& x = texts();
   b.clear();
   b.put(x.event);
@@ -259,11 +261,11 @@ template <typename T, usize C>
 void format_param(LineBuffer<C>& b, const ParamInfo<T>& p) {
   b.clear();
   b.put(texts().param);
-  b.put_word(p.name != nullptr ? p.name : "");
+  b.put_word(FlashText{p.name != nullptr ? p.name : texts().empty.c});
   b.put(' ');
   b.put_significant(p.value, k_param_digits);
   b.put(' ');
-  b.put_word(p.unit != nullptr ? p.unit : "");
+  b.put_word(FlashText{p.unit != nullptr ? p.unit : texts().empty.c});
   b.put(' ');
   b.put('[');
   b.put_significant(p.min, k_param_digits);
@@ -296,9 +298,9 @@ void format_help(LineBuffer<C>& b, usize i) {
 constexpr usize k_info_lines = 6;
 
 // info KEY VALUE for line i < k_info_lines: arm, version, protocol, loop_hz, max_line,
-// report_max_hz.
-template <typename T, usize C>
-void format_info(LineBuffer<C>& b, usize i, const char* arm, const char* version, T loop_hz) {
+// report_max_hz. `Str` as for format_event.
+template <typename T, usize C, typename Str>
+void format_info(LineBuffer<C>& b, usize i, Str arm, Str version, T loop_hz) {
   const Texts& x = texts();
   b.clear();
   b.put(x.info);

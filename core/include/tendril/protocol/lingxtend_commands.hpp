@@ -126,6 +126,7 @@ inline bool is_set_verb(Verb v) {
 struct LxTexts {
   Word axis[11];  // by axis number, 0..10 (see the top of this file)
   Tiny unit_mm, unit_deg;
+  Tiny key_base;  // status report key
   Tiny count_none, count_0_6, count_3, count_6, count_1_2, count_3_6;
   Word arg_joint[6], arg_xyz[5], arg_duck[6], arg_base[3], arg_rotate[2], arg_mode;
   Word allow_mode;
@@ -153,6 +154,7 @@ inline const LxTexts& lx_texts() {
        {"tool drift"}},
       {"mm"},
       {"deg"},
+      {"base"},
       {"no"},
       {"0 or 6"},
       {"3"},

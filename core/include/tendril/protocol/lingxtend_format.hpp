@@ -174,10 +174,10 @@ void format_status(LineBuffer<C>& b, const StatusReport<T>& s) {
   if (s.fault == Status::Ok) {
     b.put(x.none);
   } else {
-    b.put(status_name(s.fault));
+    b.put(status_text(s.fault));
   }
   put_flag(b, x.key_hold, s.holding_pose);
-  b.put(" base=");
+  put_key(b, lx_texts().key_base);
   for (usize i = 0; i < 3; ++i) {
     if (i > 0) b.put(',');
     b.put_fixed(s.base[i], k_value_decimals);
@@ -187,8 +187,9 @@ void format_status(LineBuffer<C>& b, const StatusReport<T>& s) {
 }
 
 // event motion_complete | event alarm CODE NAME: MESSAGE | event boot ARM VERSION [...]
-template <typename T, usize C>
-void format_event(LineBuffer<C>& b, const Event<T>& e, const char* arm, const char* version) {
+// `Str` as for protocol::format_event (format.hpp).
+template <typename T, usize C, typename Str>
+void format_event(LineBuffer<C>& b, const Event<T>& e, Str arm, Str version) {
   const Texts& x = texts();
   b.clear();
   b.put(x.event);

@@ -38,9 +38,8 @@ struct Grammar {
   static void format_help(LineBuffer<C>& b, usize i) {
     lx::format_help(b, i);
   }
-  template <usize C>
-  static void format_event(LineBuffer<C>& b, const Event<T>& e, const char* arm,
-                           const char* version) {
+  template <usize C, typename Str>
+  static void format_event(LineBuffer<C>& b, const Event<T>& e, Str arm, Str version) {
     lx::format_event(b, e, arm, version);
   }
   template <usize C>

@@ -117,6 +117,11 @@ struct StatusReport {
 };
 
 // One parameter as `params` and `get` show it.
+//
+// name and unit point into the controller's parameter table, which is in program memory on
+// the AVR: there they are read only through flash_char() (the printers wrap them as FlashText,
+// text.hpp), never as RAM. On the host they are ordinary strings (any string will do, as the
+// tests' devices give). They stay `const char*` so that host code reads them as it always has.
 template <typename T>
 struct ParamInfo {
   const char* name;  // snake_case, at most k_max_name characters

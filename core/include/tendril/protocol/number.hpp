@@ -25,6 +25,7 @@
 
 #include "tendril/port/math.hpp"
 #include "tendril/port/types.hpp"
+#include "tendril/protocol/flash.hpp"
 
 namespace tendril {
 namespace protocol {
@@ -210,11 +211,35 @@ inline usize copy_if_fits(const char* s, usize n, char* out, usize cap) {
   return n;
 }
 
+// The same with the n characters in program memory (flash.hpp).
+inline usize copy_if_fits(FlashText s, usize n, char* out, usize cap) {
+  if (n > cap) return 0;
+  for (usize i = 0; i < n; ++i) out[i] = flash_char(s.p + i);
+  return n;
+}
+
+// The words of non-finite values, in program memory ("inf" is the end of "-inf").
+struct NonFiniteWords {
+  char nan[4];
+  char minus_inf[5];
+};
+
+inline const NonFiniteWords& non_finite_words() {
+  static const NonFiniteWords w
+#if defined(__AVR__)
+      __attribute__((section(".progmem.data.tendril_non_finite")))
+#endif
+      = {"nan", "-inf"};
+  return w;
+}
+
 // "nan", "inf" or "-inf" for a non-finite x into out; returns the length (0 if cap is short).
 template <typename T>
 inline usize format_non_finite(T x, char* out, usize cap) {
-  if (x != x) return copy_if_fits("nan", 3, out, cap);
-  return x < 0 ? copy_if_fits("-inf", 4, out, cap) : copy_if_fits("inf", 3, out, cap);
+  const NonFiniteWords& w = non_finite_words();
+  if (x != x) return copy_if_fits(FlashText{w.nan}, 3, out, cap);
+  return x < 0 ? copy_if_fits(FlashText{w.minus_inf}, 4, out, cap)
+               : copy_if_fits(FlashText{w.minus_inf + 1}, 3, out, cap);
 }
 
 // Writes v with `significant` significant digits (1..9 for float, 1..17 for double), %g style:
@@ -227,7 +252,11 @@ usize format_significant(T v, u8 significant, char* out, usize cap) {
   if (!math::isfinite(v)) return format_non_finite(v, out, cap);
   int sig = significant < 1 ? 1 : (significant > max_sig ? max_sig : significant);
   const T a = v < 0 ? -v : v;
-  if (!(a > 0)) return copy_if_fits("0", 1, out, cap);
+  if (!(a > 0)) {
+    if (cap < 1) return 0;
+    out[0] = '0';
+    return 1;
+  }
   // Decimal exponent e with 10^e <= a < 10^(e+1), estimated and then corrected on the
   // rounded digits.
   i32 e = 0;

@@ -25,9 +25,10 @@
 //   usize param_count() const;
 //   protocol::ParamInfo<T> param(usize i) const;   // i < param_count()
 //   bool find_param(const char* name, protocol::ParamInfo<T>& out) const;
-//   const char* arm_name() const;
-//   const char* version() const;
+//   const char* arm_name() const;                  // or FlashText (a string in program memory)
+//   const char* version() const;                   // or FlashText, the same type as arm_name()
 //   T loop_hz() const;
+// A ParamInfo's name and unit point into program memory on the AVR (messages.hpp).
 // Sink is any type with `void write(const char* s, usize n)`; each call is one whole line with
 // its CR LF. Time (us since any origin, wrapping) is passed in, never read.
 //
@@ -87,9 +88,8 @@ struct WormGrammar {
   static void format_help(LineBuffer<C>& b, usize i) {
     protocol::format_help(b, i);
   }
-  template <usize C>
-  static void format_event(LineBuffer<C>& b, const Event<T>& e, const char* arm,
-                           const char* version) {
+  template <usize C, typename Str>
+  static void format_event(LineBuffer<C>& b, const Event<T>& e, Str arm, Str version) {
     protocol::format_event(b, e, arm, version);
   }
   template <usize C>

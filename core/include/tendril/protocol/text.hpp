@@ -5,14 +5,15 @@
 // can write outside the buffer whatever the values. finish() appends the optional "*HH"
 // checksum and the CR LF terminator, for which room is always kept.
 //
-// Constant tables of text (commands.hpp) are placed in program memory on the AVR, where RAM
-// is 8 KiB and string literals would otherwise be copied into it; FlashText marks a pointer
-// into such a table, and flash_char() is the one way to read one (an `lpm` on the AVR, a plain
-// load elsewhere). The .progmem.data section lies in the first 64 KiB of flash, which `lpm`
-// reaches.
+// Constant tables of text (commands.hpp, texts.hpp, the status and parameter names) are placed
+// in program memory on the AVR, where RAM is 8 KiB and string literals would otherwise be
+// copied into it; FlashText marks a pointer into such a table, and flash_char() is the one way
+// to read one (flash.hpp). LineBuffer::put() and put_word() take either kind: a `const char*`
+// is read as RAM, a FlashText or FlashChars through flash_char().
 #pragma once
 
 #include "tendril/port/types.hpp"
+#include "tendril/protocol/flash.hpp"
 #include "tendril/protocol/number.hpp"
 
 namespace tendril {
@@ -20,28 +21,6 @@ namespace protocol {
 
 // Longest text of an outgoing line, without its checksum and terminator (characters).
 constexpr usize k_max_out_line = 250;
-
-// A NUL-terminated string in program memory (see above).
-struct FlashText {
-  const char* p;
-};
-
-// A string of at most N - 1 characters stored in a table in program memory (texts.hpp).
-template <usize N>
-struct FlashChars {
-  char c[N];
-};
-
-// The character at p, a pointer into program memory.
-inline char flash_char(const char* p) {
-#if defined(__AVR__)
-  char c;
-  __asm__("lpm %0, Z" : "=r"(c) : "z"(p));
-  return c;
-#else
-  return *p;
-#endif
-}
 
 inline bool is_blank(char c) {
   return c == ' ' || c == '\t';
@@ -139,9 +118,15 @@ class LineBuffer {
   // it stays one word of the line.
   void put_word(const char* s) {
     if (*s == '\0') put('-');
-    for (; *s != '\0'; ++s) {
-      const u8 c = static_cast<u8>(*s);
-      put(c <= ' ' || c >= 0x7f ? '_' : *s);
+    for (; *s != '\0'; ++s) put_word_char(*s);
+  }
+  // The same with the string in program memory.
+  void put_word(FlashText t) {
+    if (flash_char(t.p) == '\0') put('-');
+    for (const char* p = t.p;; ++p) {
+      const char c = flash_char(p);
+      if (c == '\0') return;
+      put_word_char(c);
     }
   }
   void put_uint(u32 v) {
@@ -195,6 +180,11 @@ class LineBuffer {
   bool truncated() const { return truncated_; }
 
  private:
+  void put_word_char(char c) {
+    const u8 u = static_cast<u8>(c);
+    put(u <= ' ' || u >= 0x7f ? '_' : c);
+  }
+
   char buf_[k_storage] = {};
   usize size_ = 0;
   bool truncated_ = false;
