@@ -59,6 +59,35 @@ TYPED_TEST(ControlPid, SetpointStepDoesNotKickTheDerivative) {
   }
 }
 
+// The derivative filter's 1 / (tf + dt) is kept for the last dt: a new dt or a new tf must
+// be taken at the next step, as the backward-Euler formula says.
+TYPED_TEST(ControlPid, DerivativeFilterFollowsChangesOfTheTimeStepAndOfTf) {
+  using T = TypeParam;
+  PidGains<T> g{T(0), T(0), T(2), T(0.004), T(-1e6), T(1e6), T(0), T(0), T(0), false};
+  Pid<T> pid(g);
+  pid.step(T(0), T(0), T(0.001));
+  double dy = 0, y = 0;
+  auto expect = [&](double y_new, double dt, double tf) {
+    dy = (tf * dy + (y_new - y)) / (tf + dt);
+    y = y_new;
+    return -2 * dy;
+  };
+  struct Step {
+    double y, dt, tf;
+  };
+  for (const Step& k : {Step{0.01, 0.001, 0.004}, Step{0.03, 0.001, 0.004}, Step{0.04, 0.002, 0.004},
+                        Step{0.05, 0.002, 0.004}, Step{0.07, 0.001, 0.004}, Step{0.08, 0.001, 0.010},
+                        Step{0.02, 0.001, 0.010}}) {
+    if (static_cast<T>(k.tf) != g.tf_s) {
+      g.tf_s = static_cast<T>(k.tf);
+      ASSERT_EQ(pid.set_gains(g), Status::Ok);
+    }
+    const double want = expect(k.y, k.dt, k.tf);
+    pid.step(T(0), T(k.y), T(k.dt));
+    EXPECT_NEAR(pid.terms().d, want, test::tol<T>(std::fabs(want) + 1)) << "dt " << k.dt << " tf " << k.tf;
+  }
+}
+
 TYPED_TEST(ControlPid, DerivativeFilterAttenuatesMeasurementNoise) {
   using T = TypeParam;
   // White measurement noise n of std sigma at 1 kHz, target and plant at rest. The unfiltered

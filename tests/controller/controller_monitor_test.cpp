@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <type_traits>
 
 #include "fake_arm.hpp"
 
@@ -285,6 +286,56 @@ TYPED_TEST(ControllerMonitor, EncoderJumpIsImplausibleAndLosesTheCalibration) {
   EXPECT_EQ(rig.send(Verb::Clear).status, Status::Ok);
   EXPECT_EQ(rig.ctl.state(), State::Uncalibrated);
   EXPECT_EQ(rig.send(Verb::Move, {475, 0, 600}).status, Status::NotCalibrated);
+}
+
+// The collision monitor keeps its filter gain and 1 / dt for the last dt and filter time: a
+// change of either must be taken at once. The residual is checked against the first-order
+// filter computed here step by step.
+TYPED_TEST(ControllerMonitor, CollisionFilterFollowsChangesOfTheTimeStepAndFilter) {
+  using T = TypeParam;
+  CollisionMonitor<T> mon;
+  CollisionParams<T> p{T(100), T(0.01), T(2), T(0.05), false, T(3)};
+  const Vec3<T> zero{};
+  mon.reset(zero);
+  const i16 ma[3] = {0, 0, 0};
+  double r = 0, a_prev = 0, a = 0;
+  struct Step {
+    double dt, filter;
+  };
+  for (const Step& k : {Step{0.001, 0.01}, Step{0.001, 0.01}, Step{0.002, 0.01}, Step{0.002, 0.01},
+                        Step{0.002, 0.03}, Step{0.001, 0.03}}) {
+    p.filter_s = T(k.filter);
+    a += 0.0005;  // the axis turns: w = 0.0005 / dt
+    const Vec3<T> axes{{T(a), T(0), T(0)}}, v{{T(1.5), T(0), T(0)}};
+    mon.update(v, axes, zero, ma, p, T(k.dt));
+    const double w = (a - a_prev) / k.dt;
+    r += k.dt / (k.filter + k.dt) * ((1.5 - 2 * w) - r);
+    a_prev = a;
+    const double tol = std::is_same<T, float>::value ? 1e-4 : 1e-10;
+    EXPECT_NEAR(mon.residual_v(0), r, tol * (std::fabs(r) + 1)) << "dt " << k.dt;
+  }
+}
+
+TYPED_TEST(ControllerMonitor, SoftBoundsTripOutsideTheMarginAndNameTheSoftBound) {
+  using T = TypeParam;
+  const auto m = worm3dof::default_model<T>();
+  const T margin = T(2 * M_PI / 180);
+  const SoftBounds<T> b = make_soft_bounds(m, margin);
+  worm3dof::Joints<T> q = worm3dof::complete(m, T(0), T(M_PI / 2), T(-M_PI / 2));
+  EXPECT_FALSE(check_soft_limits(b, q).raised());
+  // theta1 just inside and just outside its range widened by the margin.
+  q[0] = m.joint_rad[0].max + margin * T(0.99);
+  EXPECT_FALSE(check_soft_limits(b, q).raised());
+  q[0] = m.joint_rad[0].max + margin * T(1.01);
+  const Fault<T> f = check_soft_limits(b, q);
+  EXPECT_EQ(f.status, Status::SoftLimit);
+  EXPECT_EQ(f.detail.index, 1);
+  EXPECT_NEAR(f.detail.limit, static_cast<double>(m.joint_rad[0].max) * 180 / M_PI, 1e-3)
+      << "the soft bound, not the bound widened by the margin";
+  // theta4's range follows from theta2's and theta3's.
+  const worm3dof::Range<T> r4 = worm3dof::theta4_range(m);
+  EXPECT_EQ(b.range[3].min, r4.min);
+  EXPECT_EQ(b.trip[3].max, r4.max + margin);
 }
 
 TYPED_TEST(ControllerMonitor, UnitChecksNameTheirJointAndLimit) {

@@ -115,6 +115,7 @@ class Pid {
     if (!valid(g)) return Status::InvalidArgument;
     gains_ = g;
     gains_ok_ = true;
+    filter_dt_s_ = 0;  // tf may have changed
     transfer();
     return Status::Ok;
   }
@@ -135,8 +136,13 @@ class Pid {
 
     // Filtered derivative of the measurement, backward Euler of tf * d' + d = dy/dt: stable
     // for every tf >= 0 and dt > 0; tf = 0 is the plain backward difference.
+    // The factor 1 / (tf + dt) is kept for the last dt (a fixed-rate loop divides once).
     if (has_measurement_) {
-      dy_ = (g.tf_s * dy_ + (measurement - y_)) / (g.tf_s + dt_s);
+      if (!(dt_s == filter_dt_s_)) {
+        filter_dt_s_ = dt_s;
+        inv_filter_ = static_cast<T>(1) / (g.tf_s + dt_s);
+      }
+      dy_ = (g.tf_s * dy_ + (measurement - y_)) * inv_filter_;
     } else {
       dy_ = 0;  // no history yet: no derivative rather than a kick from an unknown past
     }
@@ -256,6 +262,8 @@ class Pid {
   T e_ = 0;         // last error (Y)
   T v_ff_ = 0;      // last feed-forward velocity (Y/s)
   T manual_u_ = 0;  // manual output (U)
+  T filter_dt_s_ = 0;  // the dt inv_filter_ is for (s); 0 = none yet
+  T inv_filter_ = 0;   // 1 / (tf_s + filter_dt_s_) (1/s)
   PidMode mode_ = PidMode::Automatic;
   Status status_ = Status::Ok;
   bool gains_ok_ = true;

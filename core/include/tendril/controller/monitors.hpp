@@ -26,21 +26,45 @@
 namespace tendril {
 namespace controller {
 
-// SoftLimit: the first joint (theta1..theta4) measured further than `margin_rad` outside the
-// soft ranges of `soft` (theta4's follows from theta2's and theta3's). Detail: the joint,
-// its angle and the bound it passed (deg).
+// The soft joint ranges (theta1..theta4; theta4's follows from theta2's and theta3's) and the
+// bounds that trip, `margin_rad` outside them: derived once per parameter change, so that a
+// cycle only compares.
 template <typename T>
-inline Fault<T> check_soft_limits(const worm3dof::Model<T>& soft, const worm3dof::Joints<T>& q,
-                                  T margin_rad) {
+struct SoftBounds {
+  worm3dof::Range<T> range[4];  // the soft ranges (rad), named in the fault
+  worm3dof::Range<T> trip[4];   // range widened by the margin on both sides (rad)
+};
+
+template <typename T>
+inline SoftBounds<T> make_soft_bounds(const worm3dof::Model<T>& soft, T margin_rad) {
+  SoftBounds<T> b{};
   for (usize i = 0; i < 4; ++i) {
     const worm3dof::Range<T> r = i < 3 ? soft.joint_rad[i] : worm3dof::theta4_range(soft);
-    if (q[i] < r.min - margin_rad || q[i] > r.max + margin_rad || !math::isfinite(q[i])) {
-      const T bound = q[i] < r.min ? r.min : r.max;
+    b.range[i] = r;
+    b.trip[i] = worm3dof::Range<T>{r.min - margin_rad, r.max + margin_rad};
+  }
+  return b;
+}
+
+// SoftLimit: the first joint (theta1..theta4) measured outside its trip bounds (or not
+// finite). Detail: the joint, its angle and the soft bound it passed (deg).
+template <typename T>
+inline Fault<T> check_soft_limits(const SoftBounds<T>& b, const worm3dof::Joints<T>& q) {
+  for (usize i = 0; i < 4; ++i) {
+    if (q[i] < b.trip[i].min || q[i] > b.trip[i].max || !math::isfinite(q[i])) {
+      const T bound = q[i] < b.range[i].min ? b.range[i].min : b.range[i].max;
       return make_fault(Status::SoftLimit, static_cast<i8>(i + 1), math::rad_to_deg(q[i]),
                         math::rad_to_deg(bound));
     }
   }
   return no_fault<T>();
+}
+
+// The same against the soft ranges of `soft` and `margin_rad`.
+template <typename T>
+inline Fault<T> check_soft_limits(const worm3dof::Model<T>& soft, const worm3dof::Joints<T>& q,
+                                  T margin_rad) {
+  return check_soft_limits(make_soft_bounds(soft, margin_rad), q);
 }
 
 // FollowingError: the first drive axis whose setpoint and measurement differ by more than
@@ -204,10 +228,17 @@ class CollisionMonitor {
     Fault<T> f = no_fault<T>();
     if (!(dt_s > 0)) return f;
     if (!have_) reset(axes);
-    const T k = dt_s / (p.filter_s + dt_s);
-    const T inv_dt = static_cast<T>(1) / dt_s;  // one division for the three speeds
+    // The filter's gain and 1 / dt, kept for the last dt and filter (a fixed-rate loop
+    // divides only when either changes).
+    if (!(dt_s == dt_s_) || !(p.filter_s == filter_s_)) {
+      dt_s_ = dt_s;
+      filter_s_ = p.filter_s;
+      k_ = dt_s / (p.filter_s + dt_s);
+      inv_dt_ = static_cast<T>(1) / dt_s;
+    }
+    const T k = k_;
     for (usize i = 0; i < 3; ++i) {
-      const T w = (axes[i] - a_[i]) * inv_dt;
+      const T w = (axes[i] - a_[i]) * inv_dt_;
       T effort = v[i] - p.k_emf_v_s * w;
       if (p.use_current) {
         // The sense resistor gives the magnitude; the sign is that of V - K_e w (a motor
@@ -231,6 +262,10 @@ class CollisionMonitor {
   Vec3<T> a_{};
   T r_[3] = {0, 0, 0};
   bool have_ = false;
+  T dt_s_ = 0;       // the time step k_ and inv_dt_ are for (s); 0 = none yet
+  T filter_s_ = 0;   // the filter time constant k_ is for (s)
+  T k_ = 0;          // dt / (filter + dt)
+  T inv_dt_ = 0;     // 1 / dt (1/s)
 };
 
 // LinkTimeout: time since the host last sent anything.

@@ -72,6 +72,30 @@ constexpr float k_zero_current_a = 0.002f;
 constexpr u32 k_fault_brake_still_us = 20000;
 constexpr u32 k_fault_brake_max_us = 300000;
 
+// The thresholds a cycle compares with, in the cycle's units, from the parameters (protocol
+// units) and the soft ranges: derived once per parameter change.
+template <typename T>
+struct CycleLimits {
+  SoftBounds<T> soft;      // the soft ranges and where the soft-limit monitor trips (rad)
+  T follow_err_rad;        // the following-error limit (rad)
+  T in_position_rad;       // a motion's end: every axis within this (rad)
+  u32 stall_us;            // the stall monitor's time limit (us)
+  u32 settle_us;           // the longest settling at a motion's end (us)
+  u32 link_timeout_us;     // the link watchdog's timeout (us); 0 = off
+};
+
+template <typename T>
+inline CycleLimits<T> make_cycle_limits(const Params<T>& p, const worm3dof::Model<T>& soft) {
+  CycleLimits<T> l{};
+  l.soft = make_soft_bounds(soft, math::deg_to_rad(p[ParamId::SoftMarginDeg]));
+  l.follow_err_rad = math::deg_to_rad(p[ParamId::FollowErrDeg]);
+  l.in_position_rad = math::deg_to_rad(p[ParamId::InPositionDeg]);
+  l.stall_us = static_cast<u32>(p[ParamId::StallMs]) * 1000u;
+  l.settle_us = static_cast<u32>(p[ParamId::SettleMs]) * 1000u;
+  l.link_timeout_us = static_cast<u32>(p[ParamId::LinkTimeoutMs]) * 1000u;
+  return l;
+}
+
 template <typename T, typename Hal>
 class WormController {
  public:
@@ -248,6 +272,20 @@ class WormController {
                                : static_cast<T>(0);
     }
     stall_duty_ = p[ParamId::StallDutyPct] / static_cast<T>(100);
+    limits_ = make_cycle_limits(p, soft_);
+    step_.dt_us = 0;  // the time step's factors are derived again at the next cycle
+  }
+
+  // The factors of a time step of dt_us, derived when the step changes (a fixed-rate loop
+  // derives them once).
+  void derive_step_factors(u32 dt_us) {
+    StepFactors& f = step_;
+    f.dt_us = dt_us;
+    f.dt = static_cast<T>(dt_us) * static_cast<T>(1e-6);
+    f.inv_dt = static_cast<T>(1) / f.dt;
+    f.speed_filter = static_cast<T>(1) / (static_cast<T>(k_speed_filter_s) + f.dt);
+    f.speed_cap_rad = 2 * axis_speed_max_ * f.dt;
+    f.jump_counts = jump_counts_base_ + jump_counts_per_s_ * f.dt;
   }
 
   PlanLimits<T> plan_limits() const {
@@ -491,6 +529,28 @@ class WormController {
   Structure structure_ = Structure::TendrilPid;
   u32 period_us_ = 1000;
 
+  // Derived from the model and the parameters (derive_cycle_constants()).
+  worm3dof::IkPlan<T> ik_{};  // the execution IK's constants
+  Vec3<T> a_canon_rad_{};     // the canonical posture's axis angles (rad)
+  T rad_per_count_ = 0;       // axis angle of one encoder count (rad)
+  T jump_counts_base_ = 0;    // max_plausible_counts() = base + per_s dt (counts)
+  T jump_counts_per_s_ = 0;   // (counts/s)
+  T axis_speed_max_ = 0;      // unloaded drive-axis speed (rad/s)
+  T ff_accel_s_[3] = {0, 0, 0};  // acceleration feed-forward per axis, K_e tau_m / kff (s)
+  T stall_duty_ = 0;          // the stall monitor's duty threshold (fraction)
+  CycleLimits<T> limits_{};   // the monitors' and the motion end's thresholds
+
+  // Derived from the time step (derive_step_factors()).
+  struct StepFactors {
+    u32 dt_us = 0;          // the step these are for; 0 = none yet
+    T dt = 0;               // (s)
+    T inv_dt = 0;           // 1 / dt (1/s)
+    T speed_filter = 0;     // 1 / (k_speed_filter_s + dt) (1/s)
+    T speed_cap_rad = 0;    // the largest axis angle change the speed filter takes (rad)
+    T jump_counts = 0;      // the encoder check's bound (counts)
+  };
+  StepFactors step_{};
+
   protocol::State state_ = protocol::State::Uncalibrated;
   Fault<T> fault_ = no_fault<T>();
   Fault<T> pending_ = no_fault<T>();  // raised when a controlled stop ends (link timeout)
@@ -545,15 +605,6 @@ class WormController {
   u32 fk_accum_us_ = 0;
   u32 brake_us_ = 0;  // after a fault or a jog: how much longer the motors may be braked
 
-  // Derived from the model and the parameters (derive_cycle_constants()).
-  worm3dof::IkPlan<T> ik_{};  // the execution IK's constants
-  Vec3<T> a_canon_rad_{};     // the canonical posture's axis angles (rad)
-  T rad_per_count_ = 0;       // axis angle of one encoder count (rad)
-  T jump_counts_base_ = 0;    // max_plausible_counts() = base + per_s dt (counts)
-  T jump_counts_per_s_ = 0;   // (counts/s)
-  T axis_speed_max_ = 0;      // unloaded drive-axis speed (rad/s)
-  T ff_accel_s_[3] = {0, 0, 0};  // acceleration feed-forward per axis, K_e tau_m / kff (s)
-  T stall_duty_ = 0;          // the stall monitor's duty threshold (fraction)
 
   // Time.
   u32 last_us_ = 0;

@@ -29,11 +29,11 @@ void WormController<T, Hal>::step(u32 now_us) {
     uptime_us_ -= 1000000u;
     ++uptime_s_;
   }
-  const T dt = static_cast<T>(dt_us) * static_cast<T>(1e-6);
+  if (dt_us != step_.dt_us) derive_step_factors(dt_us);
+  const T dt = step_.dt;
 
   hal_.read_encoders(raw_);
-  const Fault<T> jump =
-      check_encoder_jumps(prev_raw_, raw_, jump_counts_base_ + jump_counts_per_s_ * dt);
+  const Fault<T> jump = check_encoder_jumps(prev_raw_, raw_, step_.jump_counts);
   for (usize i = 0; i < 3; ++i) {
     if (raw_[i] != prev_raw_[i]) last_change_us_[i] = now_us;
     prev_raw_[i] = raw_[i];
@@ -45,10 +45,11 @@ void WormController<T, Hal>::step(u32 now_us) {
     // 0.3 rad/s (4 V of back-EMF), so it is low-passed (k_speed_filter_s).
     // At most twice the unloaded speed, as the encoder check allows: a glitch the jump check
     // catches must not leave a huge back-EMF in the filter. With w = da / dt and
-    // k = dt / (tf + dt), w + k (w_in - w) = (tf w + da) / (tf + dt): one division.
+    // k = dt / (tf + dt), w + k (w_in - w) = (tf w + da) / (tf + dt), 1 / (tf + dt) derived
+    // with the step.
     const T tf = static_cast<T>(k_speed_filter_s);
-    const T r = static_cast<T>(1) / (tf + dt);
-    const T cap = 2 * axis_speed_max_ * dt;  // rad in this step
+    const T r = step_.speed_filter;
+    const T cap = step_.speed_cap_rad;  // rad in this step
     for (usize i = 0; i < 3; ++i) {
       const T da = math::clamp(a_meas_[i] - before[i], -cap, cap);
       w_meas_[i] = r * (tf * w_meas_[i] + da);
@@ -85,7 +86,7 @@ void WormController<T, Hal>::step(u32 now_us) {
   // A jog just ended: its motors are braked to rest the same way (Idle, not driven).
   if (brake_us_ > 0 && !driven_state()) brake_to_rest(now_us, dt_us);
 
-  const u32 timeout_us = static_cast<u32>(params_[ParamId::LinkTimeoutMs]) * 1000u;
+  const u32 timeout_us = limits_.link_timeout_us;
   if (timeout_us > 0 && moving_state() && !stopping_ && link_.silence_us(now_us) > timeout_us) {
     const Fault<T> f =
         make_fault(Status::LinkTimeout, 0, static_cast<T>(link_.silence_us(now_us) / 1000u),
@@ -164,12 +165,11 @@ void WormController<T, Hal>::jog_cycle(u32 dt_us) {
   Vec3<T> applied{};
   T duty[3];
   output_stage(v, cmd, applied, duty);
-  Fault<T> f = stall_.update(duty, raw_, dt_us, stall_duty_,
-                    static_cast<u32>(params_[ParamId::StallMs]) * 1000u);
+  Fault<T> f = stall_.update(duty, raw_, dt_us, stall_duty_, limits_.stall_us);
   // A jog may bring a joint back inside its range; only going further out than the margin,
   // or 0.2 deg further than where the jog started if that was already outside, trips.
   for (usize j = 0; j < 4 && !f.raised() && calibrated_; ++j) {
-    const worm3dof::Range<T> r = worm3dof::joint_range(soft_, j);
+    const worm3dof::Range<T>& r = limits_.soft.range[j];
     const T excess = q_meas_[j] < r.min ? r.min - q_meas_[j] : q_meas_[j] - r.max;
     if (excess > jog_excess_[j]) {
       f = make_fault(Status::SoftLimit, static_cast<i8>(j + 1), math::rad_to_deg(q_meas_[j]),
@@ -230,7 +230,7 @@ template <typename T, typename Hal>
 void WormController<T, Hal>::position_cycle(u32 dt_us, T dt) {
   if (!evaluate_target(dt_us, dt)) return;
   a_set_ = control::worm_axis_targets(q_set_);
-  const T inv_dt = static_cast<T>(1) / dt;
+  const T inv_dt = step_.inv_dt;
   const Vec3<T> v = inv_dt * (a_set_ - a_set_prev_);
   alpha_set_ = inv_dt * (v - v_set_);
   v_set_ = v;
@@ -253,10 +253,9 @@ void WormController<T, Hal>::position_cycle(u32 dt_us, T dt) {
   T duty[3];
   output_stage(u, cmd, applied, duty);
 
-  Fault<T> f = check_following_error(a_set_, a_meas_, deg(params_[ParamId::FollowErrDeg]));
-  if (!f.raised()) f = check_soft_limits(soft_, q_meas_, deg(params_[ParamId::SoftMarginDeg]));
-  const Fault<T> stall = stall_.update(duty, raw_, dt_us, stall_duty_,
-                    static_cast<u32>(params_[ParamId::StallMs]) * 1000u);
+  Fault<T> f = check_following_error(a_set_, a_meas_, limits_.follow_err_rad);
+  if (!f.raised()) f = check_soft_limits(limits_.soft, q_meas_);
+  const Fault<T> stall = stall_.update(duty, raw_, dt_us, stall_duty_, limits_.stall_us);
   if (!f.raised()) f = stall;
   i16 ma[3] = {0, 0, 0};
   if (collision_params_.use_current) {
@@ -295,8 +294,8 @@ void WormController<T, Hal>::progress(u32 dt_us) {
     settle_us_ += dt_us;
     T worst = 0;
     for (usize i = 0; i < 3; ++i) worst = math::max(worst, math::fabs(a_set_[i] - a_meas_[i]));
-    const bool in_position = worst <= deg(params_[ParamId::InPositionDeg]);
-    if (!in_position && settle_us_ < static_cast<u32>(params_[ParamId::SettleMs]) * 1000u) return;
+    const bool in_position = worst <= limits_.in_position_rad;
+    if (!in_position && settle_us_ < limits_.settle_us) return;
     if (motion_.phase() == ActiveMotion<T>::Phase::Approach) {
       if (motion_.start_shape(plan_limits()) != Status::Ok) {
         go_idle();
