@@ -51,6 +51,22 @@ TEST(FirmwareTiming, EveryCycleOfAMoveIsAccountedFor) {
   EXPECT_LT(m.peak_stack() + b.arm.board().image().size().static_ram(), 8192u - 256u);
 }
 
+// At the paper's 100 Hz no control cycle of the stored shapes overruns its period, the cycles
+// that plan a shape's timing after its approach and a square's sides included.
+TEST(FirmwareTiming, AtThePapersRateEveryCycleOfTheStoredShapesFitsItsPeriod) {
+  for (const char* command : {"run square", "run circle xy"}) {
+    hil::BudgetOptions o;
+    o.loop_hz = 100;
+    o.command = command;
+    o.profile = false;
+    const hil::CycleBudget budget = hil::measure_cycle_budget(o);
+    EXPECT_EQ(budget.outcome, "motion_complete") << command;
+    EXPECT_GT(budget.cycle.count, 300u) << command;
+    EXPECT_LT(budget.cycle.worst, 160000u) << command << ": the worst cycle fits its 10 ms";
+    EXPECT_EQ(budget.overruns, 0u) << command;
+  }
+}
+
 TEST(FirmwareTiming, BudgetReport) {
   hil::BudgetOptions o;
   o.loop_hz = 100;

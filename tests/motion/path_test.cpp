@@ -36,6 +36,66 @@ TEST(RestToRest, EqualsTheGeneralSolver) {
   }
 }
 
+// The knots after the cruise are the first ones mirrored: they must be what integrating the
+// phases gives, and the end the target (exactly from 0, as a path segment starts).
+TEST(RestToRest, MirroredKnotsEqualTheIntegratedOnes) {
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> lim(-1, 1), d(-5, 5);
+  for (int n = 0; n < 20000; ++n) {
+    const AxisLimits<double> l{std::pow(10, lim(rng)), std::pow(10, lim(rng)), std::pow(10, lim(rng))};
+    const double p0 = d(rng), dp = d(rng);
+    AxisProfile<double> a;
+    rest_to_rest(p0, dp, l, a);
+    AxisProfile<double> b = a;
+    b.integrate_knots();  // every knot by integration from the start
+    for (usize k = 0; k < 8; ++k) {
+      const double scale = 1 + std::fabs(p0) + std::fabs(dp);
+      ASSERT_NEAR(a.knot[k].p, b.knot[k].p, 1e-9 * scale) << n << " knot " << k;
+      ASSERT_NEAR(a.knot[k].v, b.knot[k].v, 1e-9 * scale) << n << " knot " << k;
+      ASSERT_NEAR(a.knot[k].a, b.knot[k].a, 1e-9 * scale) << n << " knot " << k;
+    }
+    ASSERT_EQ(a.knot[7].v, 0.0);
+    ASSERT_EQ(a.knot[7].a, 0.0);
+    ASSERT_NEAR(a.knot[7].p, p0 + dp, 2e-15 * (2 * std::fabs(p0) + std::fabs(dp))) << n;
+    AxisProfile<double> from_zero;
+    rest_to_rest(0.0, dp, l, from_zero);
+    ASSERT_EQ(from_zero.knot[7].p, dp) << "from 0 (a path segment) the end is exact";
+    ASSERT_EQ(a.duration, b.duration);
+    ASSERT_EQ(rest_to_rest_duration(dp, l), a.duration) << "the duration without the knots";
+  }
+}
+
+// Segments after the first are planned for their durations only, and a segment as long as
+// the one before reuses its profile: the trajectory must be the one of full profiles.
+TEST(CartesianTrajectorySCurve, SegmentsPlannedLazilyGiveTheFullProfiles) {
+  const Vec3<double> v[5] = {Vec3<double>{{0.4, -0.1, 0.5}}, Vec3<double>{{0.4, 0.1, 0.5}},
+                             Vec3<double>{{0.4, 0.3, 0.5}}, Vec3<double>{{0.4, 0.3, 0.62}},
+                             Vec3<double>{{0.5, 0.3, 0.62}}};
+  P p;
+  ASSERT_EQ(polyline(v, 5, p), Status::Ok);
+  const PathLimits<double> lim{0.3, 1.0, 10.0};
+  CartesianTrajectory<double, 16> tr;
+  ASSERT_EQ(tr.plan(p, Timing::SCurve, lim), Status::Ok);
+  const AxisLimits<double> al{lim.speed, lim.accel, lim.jerk};
+  double t0 = 0;
+  for (usize k = 0; k < 4; ++k) {
+    AxisProfile<double> full;
+    rest_to_rest(0.0, p.segment_length(k), al, full);
+    for (double f : {0.1, 0.37, 0.5, 0.81, 1.0}) {
+      const double t = t0 + f * full.duration;
+      const Vec3<double> want = p.point_on_segment(k, full.at(f * full.duration).p);
+      EXPECT_NEAR(norm(tr.position(t) - want), 0.0, 1e-12) << "segment " << k << " at " << f;
+    }
+    t0 += full.duration;
+  }
+  EXPECT_EQ(tr.duration(), t0) << "the durations sum as the full profiles' do";
+  // Sampled backwards (segments out of order), the same points.
+  EXPECT_NEAR(norm(tr.position(t0 * 0.1) - tr.position(t0 * 0.1)), 0.0, 0.0);
+  const Vec3<double> late = tr.position(t0 * 0.9), early = tr.position(t0 * 0.05);
+  EXPECT_NEAR(norm(tr.position(t0 * 0.9) - late), 0.0, 1e-15);
+  EXPECT_NEAR(norm(tr.position(t0 * 0.05) - early), 0.0, 1e-15);
+}
+
 TEST(Path, LineLengthAndPoints) {
   const P p = line<double, 16>(Vec3<double>{{0.3, 0.2, 0.4}}, Vec3<double>{{0.58, 0.2, 0.4}});
   EXPECT_NEAR(p.length(), 0.28, 1e-15);

@@ -27,10 +27,14 @@ struct AxisLimits {
 };
 
 // State after moving for `dt` at constant jerk `j` from `s`.
+// The state after dt at constant jerk j. The constant halves and sixths are multiplications
+// (a soft-float divide costs four multiplies on the Mega, and this runs every cycle).
 template <typename T>
 constexpr AxisState<T> integrate(const AxisState<T>& s, T j, T dt) {
-  return AxisState<T>{s.p + dt * (s.v + dt * (s.a / 2 + dt * j / 6)), s.v + dt * (s.a + dt * j / 2),
-                      s.a + dt * j};
+  return AxisState<T>{
+      s.p + dt * (s.v + dt * (s.a * static_cast<T>(0.5) +
+                              dt * j * static_cast<T>(0.16666666666666666667))),
+      s.v + dt * (s.a + dt * j * static_cast<T>(0.5)), s.a + dt * j};
 }
 
 template <typename T>
@@ -44,11 +48,15 @@ struct AxisProfile {
 
   // Recomputes the knots and the duration from knot[0], t and j.
   void integrate_knots() {
-    duration = 0;
-    for (usize k = 0; k < k_phases; ++k) {
-      knot[k + 1] = integrate(knot[k], j[k], t[k]);
-      duration += t[k];
-    }
+    for (usize k = 0; k < k_phases; ++k) knot[k + 1] = integrate(knot[k], j[k], t[k]);
+    duration = phase_sum();
+  }
+
+  // The sum of the phase durations, in phase order (s).
+  T phase_sum() const {
+    T d = 0;
+    for (usize k = 0; k < k_phases; ++k) d += t[k];
+    return d;
   }
 
   // State at time `time` (s) from the start; before 0 the start, after the end the end state

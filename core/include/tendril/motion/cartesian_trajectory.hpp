@@ -46,6 +46,7 @@ class CartesianTrajectory {
     limits_ = limits;
     duration_ = 0;
     cached_segment_ = k_no_segment;
+    cached_length_ = -1;
     if (!(math::isfinite(limits.speed) && limits.speed > 0)) return Status::InvalidArgument;
     if (timing == Timing::ConstantSpeed) {
       if (path.kind == PathKind::Polyline) return Status::InvalidArgument;
@@ -57,16 +58,22 @@ class CartesianTrajectory {
       return Status::InvalidArgument;
     const usize n = path.segments();
     for (usize k = 0; k < n; ++k) {
-      AxisProfile<T> p;
-      rest_to_rest(static_cast<T>(0), path.segment_length(k), axis_limits(), p);
-      segment_end_[k] = duration_ + p.duration;
-      duration_ = segment_end_[k];
+      T d;
       if (k == 0) {
         // The first segment's profile is kept: a motion's first sample, in a control cycle,
-        // then needs no planning (some 45 000 MCU cycles on the Mega).
-        cached_profile_ = p;
+        // then needs no planning. The others only need their durations here, which skips
+        // integrating their knots (a third of the cost of a profile on the Mega).
+        cached_length_ = path.segment_length(0);
+        rest_to_rest(static_cast<T>(0), cached_length_, axis_limits(), cached_profile_);
         cached_segment_ = 0;
+        d = cached_profile_.duration;
+      } else if (path.segment_length(k) == cached_length_) {
+        d = cached_profile_.duration;  // a side as long as the first: the same profile
+      } else {
+        d = rest_to_rest_duration(path.segment_length(k), axis_limits());
       }
+      segment_end_[k] = duration_ + d;
+      duration_ = segment_end_[k];
     }
     return Status::Ok;
   }
@@ -101,11 +108,17 @@ class CartesianTrajectory {
   AxisLimits<T> axis_limits() const { return AxisLimits<T>{limits_.speed, limits_.accel, limits_.jerk}; }
 
   // The speed profile of segment k, planned once while the trajectory stays on that segment:
-  // planning it is most of the cost of a sample (on the Mega some 25 000 cycles of the
-  // controller's 1 ms), and a trajectory is sampled segment after segment.
+  // planning it is most of the cost of a sample (on the Mega some 35 000 cycles, in the cycle
+  // that enters the segment), and a trajectory is sampled segment after segment. A profile
+  // depends on the segment's length alone (every segment starts at arc length 0), so the next
+  // segment of the same length (a square's sides) reuses it.
   const AxisProfile<T>& segment_profile(usize k) const {
     if (cached_segment_ != k) {
-      rest_to_rest(static_cast<T>(0), path_.segment_length(k), axis_limits(), cached_profile_);
+      const T len = path_.segment_length(k);
+      if (!(len == cached_length_)) {
+        rest_to_rest(static_cast<T>(0), len, axis_limits(), cached_profile_);
+        cached_length_ = len;
+      }
       cached_segment_ = k;
     }
     return cached_profile_;
@@ -120,6 +133,7 @@ class CartesianTrajectory {
   T segment_end_[Cap > 1 ? Cap : 1] = {};  // s, cumulative end time of each segment
   mutable AxisProfile<T> cached_profile_{};
   mutable usize cached_segment_ = k_no_segment;
+  mutable T cached_length_ = -1;  // the length cached_profile_ is for (m); -1 = none
 };
 
 }  // namespace motion

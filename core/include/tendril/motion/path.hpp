@@ -37,42 +37,52 @@ struct Path {
   // Polyline: `count` vertices.
   Vec3<T> vertex[Cap];
   usize count;
+  // The lengths (m), measured once by the builders below (measure_lengths()): a sample then
+  // needs no square root (a trajectory samples its path every control cycle).
+  T segment_m[Cap];  // polyline: segment k from vertex k to k + 1
+  T length_m;        // the whole path
 
   static constexpr usize capacity() { return Cap; }
 
-  T length() const {
+  // Measures length_m and segment_m from the geometry; every builder ends with it.
+  void measure_lengths() {
     switch (kind) {
       case PathKind::Line:
-        return norm(b - a);
+        length_m = norm(b - a);
+        return;
       case PathKind::Circle:
-        return radius_m * math::fabs(sweep_rad);
+        length_m = radius_m * math::fabs(sweep_rad);
+        return;
       case PathKind::Polyline: {
         T s = 0;
-        for (usize i = 1; i < count; ++i) s += norm(vertex[i] - vertex[i - 1]);
-        return s;
+        for (usize i = 1; i < count; ++i) {
+          segment_m[i - 1] = norm(vertex[i] - vertex[i - 1]);
+          s += segment_m[i - 1];
+        }
+        length_m = s;
+        return;
       }
     }
-    return 0;
   }
+
+  T length() const { return length_m; }
 
   // Number of segments a polyline stops at the end of (1 for a line or a circle).
   usize segments() const { return kind == PathKind::Polyline ? (count > 1 ? count - 1 : 0) : 1; }
 
   // Length of segment k.
-  T segment_length(usize k) const {
-    return kind == PathKind::Polyline ? norm(vertex[k + 1] - vertex[k]) : length();
-  }
+  T segment_length(usize k) const { return kind == PathKind::Polyline ? segment_m[k] : length_m; }
 
   // Point at arc length s (m) along segment k from its start (clamped to the segment).
   Vec3<T> point_on_segment(usize k, T s) const {
     switch (kind) {
       case PathKind::Line: {
-        const T len = length();
+        const T len = length_m;
         const T f = len > 0 ? math::clamp(s / len, static_cast<T>(0), static_cast<T>(1)) : static_cast<T>(0);
         return a + f * (b - a);
       }
       case PathKind::Circle: {
-        const T len = length();
+        const T len = length_m;
         const T f = len > 0 ? math::clamp(s / len, static_cast<T>(0), static_cast<T>(1)) : static_cast<T>(0);
         const T ang = f * sweep_rad;
         // The table-based pair is exact to float rounding within 50 rad (8 turns).
@@ -83,7 +93,7 @@ struct Path {
       }
       case PathKind::Polyline: {
         const Vec3<T> d = vertex[k + 1] - vertex[k];
-        const T len = norm(d);
+        const T len = segment_m[k];
         const T f = len > 0 ? math::clamp(s / len, static_cast<T>(0), static_cast<T>(1)) : static_cast<T>(0);
         return vertex[k] + f * d;
       }
@@ -100,6 +110,7 @@ inline Path<T, Cap> line(const Vec3<T>& from, const Vec3<T>& to) {
   p.kind = PathKind::Line;
   p.a = from;
   p.b = to;
+  p.measure_lengths();
   return p;
 }
 
@@ -125,6 +136,7 @@ inline Status circle(const Vec3<T>& centre, const Vec3<T>& normal, const Vec3<T>
                    n[0] * out.u[1] - n[1] * out.u[0]}};
   out.radius_m = r;
   out.sweep_rad = revolutions * 2 * math::pi<T>();
+  out.measure_lengths();
   return Status::Ok;
 }
 
@@ -139,6 +151,7 @@ inline Status polyline(const Vec3<T>* vertices, usize n, Path<T, Cap>& out) {
     if (!all_finite(vertices[i])) return Status::InvalidArgument;
     out.vertex[i] = vertices[i];
   }
+  out.measure_lengths();
   return Status::Ok;
 }
 
@@ -154,6 +167,7 @@ inline Status line_points(const Vec3<T>& from, const Vec3<T>& to, usize points, 
     const T f = static_cast<T>(i) / static_cast<T>(points - 1);
     out.vertex[i] = from + f * (to - from);
   }
+  out.measure_lengths();
   return Status::Ok;
 }
 

@@ -30,10 +30,9 @@ inline T rest_to_rest_peak(T h, const AxisLimits<T>& l) {
   return vp < l.v_max ? vp : l.v_max;
 }
 
-// Fills `out` with the time-optimal profile from (p0, 0, 0) to (p0 + dp, 0, 0).
-// Limits must be positive and finite.
+// The phases (durations and jerks) of the time-optimal profile over dp, without its knots.
 template <typename T>
-inline void rest_to_rest(T p0, T dp, const AxisLimits<T>& l, AxisProfile<T>& out) {
+inline void rest_to_rest_phases(T dp, const AxisLimits<T>& l, AxisProfile<T>& out) {
   const T sign = dp < 0 ? static_cast<T>(-1) : static_cast<T>(1);
   const T h = sign * dp;
   const T vp = rest_to_rest_peak(h, l);
@@ -52,8 +51,33 @@ inline void rest_to_rest(T p0, T dp, const AxisLimits<T>& l, AxisProfile<T>& out
   }
   out.t[3] = cruise;
   out.j[3] = 0;
+}
+
+// Fills `out` with the time-optimal profile from (p0, 0, 0) to (p0 + dp, 0, 0).
+// Limits must be positive and finite.
+// The profile is point-symmetric about its middle (the stop is the start reversed in time),
+// so the knots after the cruise are those before it mirrored: the end is (p0 + dp, 0, 0)
+// exactly, and half the integration is saved.
+template <typename T>
+inline void rest_to_rest(T p0, T dp, const AxisLimits<T>& l, AxisProfile<T>& out) {
+  rest_to_rest_phases(dp, l, out);
   out.knot[0] = AxisState<T>{p0, 0, 0};
-  out.integrate_knots();
+  for (usize k = 0; k < 3; ++k) out.knot[k + 1] = integrate(out.knot[k], out.j[k], out.t[k]);
+  const T twice_mid = p0 + p0 + dp;
+  for (usize k = 0; k < 4; ++k) {
+    const AxisState<T>& m = out.knot[3 - k];
+    out.knot[4 + k] = AxisState<T>{twice_mid - m.p, m.v, -m.a};
+  }
+  out.duration = out.phase_sum();
+}
+
+// The duration of that profile (s), without integrating its knots: the same sum, in the same
+// order, as the full profile's duration.
+template <typename T>
+inline T rest_to_rest_duration(T dp, const AxisLimits<T>& l) {
+  AxisProfile<T> p;
+  rest_to_rest_phases(dp, l, p);
+  return p.phase_sum();
 }
 
 }  // namespace motion
