@@ -18,6 +18,7 @@
 #include "tendril/motion/otg.hpp"
 #include "tendril/motion/point_mode.hpp"
 #include "tendril/math/vec.hpp"
+#include "tendril/protocol/flash.hpp"
 #include "tendril/status.hpp"
 
 using namespace tendril;
@@ -82,7 +83,7 @@ int main() {
            j.m[0][0] + s.determinant + qd[0] + ta[1] + rates[2] + a[2] +
            counts_from_axis_angle(m, a[1]) + max_axis_speed_rad_s(m) + max_axis_torque_nm(m) +
            determinant(j) + static_cast<float>(status_code(vs)) +
-           (status_name(ik.status)[0] == 'o' ? 1.0f : 0.0f);
+           (protocol::flash_char(status_name(ik.status)) == 'o' ? 1.0f : 0.0f);
 
   // LingXtend: FK, pose, Jacobian, singularities, rates, the IK family, a member, full poses by
   // heading, the chooser and the reference sweep (into a small buffer).

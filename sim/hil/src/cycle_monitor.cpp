@@ -154,6 +154,8 @@ void CycleMonitor::clear() {
   enc_latency_.clear();
   for (auto& s : stages_) s.clear();
   function_cycles_.clear();
+  cycle_functions_.clear();
+  worst_functions_.clear();
   helper_use_.clear();
   isr_ = {};
   longest_gap_ = 0;
@@ -173,6 +175,7 @@ void CycleMonitor::busy_edge(bool high, u64 cycle) {
     if (busy_) return;
     busy_ = true;
     busy_since_ = cycle;
+    cycle_functions_.clear();
     if (last_tick_entry_ != 0 && cycle >= last_tick_entry_) {
       keep(start_latency_, cycle - last_tick_entry_);
     }
@@ -182,6 +185,7 @@ void CycleMonitor::busy_edge(bool high, u64 cycle) {
   } else if (busy_) {
     busy_ = false;
     keep(cycle_times_, cycle - busy_since_);
+    if (profile_ && cycle - busy_since_ > worst_cycle_) worst_functions_ = cycle_functions_;
     worst_cycle_ = std::max(worst_cycle_, cycle - busy_since_);
   }
 }
@@ -237,6 +241,7 @@ void CycleMonitor::on_step(const Step& s) {
       if (busy_) {
         const FunctionKey k = stack_.empty() ? FunctionKey{0, 0} : stack_.back().key;
         function_cycles_[k] += s.cycles;
+        cycle_functions_[k] += s.cycles;
         if (!stack_.empty() && stack_.back().top_helper != 0)
           helper_use_[stack_.back().top_helper].cycles += s.cycles;
       }
@@ -300,16 +305,6 @@ bool CycleMonitor::is_helper(u32 address) {
 }
 
 std::string CycleMonitor::function_report(std::size_t count, u64 cycles) const {
-  // The helpers merged per caller: "float arithmetic" of that function.
-  std::map<FunctionKey, u64> merged;
-  u64 total = 0;
-  for (const auto& [k, c] : function_cycles_) {
-    merged[k.caller != 0 ? FunctionKey{1, k.caller} : k] += c;
-    total += c;
-  }
-  std::vector<std::pair<u64, FunctionKey>> v;
-  for (const auto& [k, c] : merged) v.push_back({c, k});
-  std::sort(v.begin(), v.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
   auto name = [&](u32 a) -> std::string {
     if (a == 0) return "(main loop)";
     const ElfSymbol* f = board_.image().function_at(a);
@@ -317,20 +312,35 @@ std::string CycleMonitor::function_report(std::size_t count, u64 cycles) const {
     if (n.size() > 110) n = n.substr(0, 110) + "...";
     return n;
   };
-  const double per = cycles ? static_cast<double>(cycles) : 1.0;
-  std::string out;
-  char b[64];
-  std::snprintf(b, sizeof b, "%9.0f  (all, per control cycle)\n", static_cast<double>(total) / per);
-  out += b;
-  for (std::size_t i = 0; i < v.size() && i < count; ++i) {
-    std::snprintf(b, sizeof b, "%9.0f  ", static_cast<double>(v[i].first) / per);
-    if (v[i].second.caller != 0) {
-      out += b + std::string("float/libgcc helpers <- ") + name(v[i].second.caller);
-    } else {
-      out += b + name(v[i].second.function);
+  // The first `count` functions of a profile, largest first, divided by `per`; the helpers
+  // merged per caller: "float arithmetic" of that function.
+  auto listing = [&](const std::map<FunctionKey, u64>& profile, double per, const char* what) {
+    std::map<FunctionKey, u64> merged;
+    u64 total = 0;
+    for (const auto& [k, c] : profile) {
+      merged[k.caller != 0 ? FunctionKey{1, k.caller} : k] += c;
+      total += c;
     }
-    out += "\n";
-  }
+    std::vector<std::pair<u64, FunctionKey>> v;
+    for (const auto& [k, c] : merged) v.push_back({c, k});
+    std::sort(v.begin(), v.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
+    std::string out;
+    char b[80];
+    std::snprintf(b, sizeof b, "%9.0f  (all, %s)\n", static_cast<double>(total) / per, what);
+    out += b;
+    for (std::size_t i = 0; i < v.size() && i < count; ++i) {
+      std::snprintf(b, sizeof b, "%9.0f  ", static_cast<double>(v[i].first) / per);
+      if (v[i].second.caller != 0) {
+        out += b + std::string("float/libgcc helpers <- ") + name(v[i].second.caller);
+      } else {
+        out += b + name(v[i].second.function);
+      }
+      out += "\n";
+    }
+    return out;
+  };
+  const double per = cycles ? static_cast<double>(cycles) : 1.0;
+  std::string out = listing(function_cycles_, per, "per control cycle");
   std::vector<std::pair<u64, u32>> h;
   for (const auto& [a, u] : helper_use_) h.push_back({u.cycles, a});
   std::sort(h.begin(), h.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
@@ -345,6 +355,8 @@ std::string CycleMonitor::function_report(std::size_t count, u64 cycles) const {
                   name(a).c_str());
     out += l;
   }
+  out += "\nThe longest control cycle by function (MCU cycles):\n\n";
+  out += listing(worst_functions_, 1.0, "the longest control cycle");
   return out;
 }
 

@@ -119,7 +119,8 @@ class CycleMonitor : public StepObserver {
   // The profile as lines "cycles-per-control-cycle name [<- caller]", largest first, the
   // first `count` of them, divided by `cycles` control cycles; then each libgcc helper called
   // from outside the helpers (the float operations): calls and MCU cycles (its own and its
-  // callees') per control cycle, and cycles per call.
+  // callees') per control cycle, and cycles per call; then the longest control cycle's
+  // functions the same way (MCU cycles in that cycle).
   std::string function_report(std::size_t count, u64 cycles) const;
 
   void on_step(const Step& s) override;
@@ -148,6 +149,8 @@ class CycleMonitor : public StepObserver {
   std::vector<std::pair<u32, Stage>> stage_cache_;  // function address -> stage (sorted)
   std::map<u32, bool> helper_cache_;                 // function address -> a libgcc helper
   std::map<FunctionKey, u64> function_cycles_;
+  std::map<FunctionKey, u64> cycle_functions_;  // the control cycle running (or the last)
+  std::map<FunctionKey, u64> worst_functions_;  // the longest control cycle so far
   struct HelperUse {
     u64 calls = 0;   // from outside any helper
     u64 cycles = 0;  // in it and the helpers it calls
