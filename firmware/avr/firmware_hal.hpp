@@ -23,6 +23,8 @@ struct FirmwareHal {
   // Only notes the store: the main loop writes the controller's parameters in the background
   // (param_eeprom.hpp), so the bytes are not kept here.
   bool store_params(const u8*, usize n) { return param_eeprom::store(n); }
+  // The control cycles due while a command runs (main.cpp).
+  void run_due_cycles();
 };
 
 }  // namespace firmware

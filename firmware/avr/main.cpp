@@ -110,6 +110,13 @@ class MainLoop {
     }
   }
 
+  // The control cycles due while a command runs (a motion's check takes up to 1.5 s): the
+  // controller calls this between the check's samples (hal.hpp, run_due_cycles). The session
+  // is inside the command then and is not entered; its events and status replies wait.
+  void run_due_cycles() {
+    if (clock::tick_pending()) cycle(false);
+  }
+
   // Waits until the transmit ring has room, running the control cycles that fall due.
   void wait_for_tx_space() {
     if (clock::tick_pending()) {
@@ -200,6 +207,10 @@ void UartSink::write(const char* s, usize n) {
 MainLoop g_loop;
 
 }  // namespace
+
+void FirmwareHal::run_due_cycles() {
+  g_loop.run_due_cycles();
+}
 
 }  // namespace firmware
 }  // namespace tendril

@@ -2,7 +2,8 @@
 tendril_add_test(controller_test
                  SOURCES controller_state_test.cpp controller_motion_test.cpp
                          controller_monitor_test.cpp controller_params_test.cpp
-                         param_names_test.cpp drive_map_test.cpp)
+                         param_names_test.cpp drive_map_test.cpp
+                         controller_check_cycles_test.cpp)
 
 # The controller instantiated in float with the NullHal, linked for the ATmega2560 (every
 # controller header is also compiled alone by tests/avr/check_core_headers.sh).

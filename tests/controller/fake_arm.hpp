@@ -18,6 +18,7 @@
 
 #include <algorithm>
 #include <array>
+#include <functional>
 #include <cmath>
 #include <cstdint>
 #include <vector>
@@ -125,6 +126,14 @@ struct FakeHal {
     if (store_fails) return false;
     store.assign(src, src + n);
     return true;
+  }
+  // Called between the steps of a long command; a test may run control cycles there, as the
+  // Mega does (`during_command`), and counts the calls.
+  std::function<void()> during_command;
+  long command_yields = 0;
+  void run_due_cycles() {
+    ++command_yields;
+    if (during_command) during_command();
   }
 
   // Advances the plant by h seconds in 0.1 ms sub-steps with the present commands.

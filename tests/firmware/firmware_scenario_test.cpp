@@ -106,6 +106,31 @@ TEST(FirmwareScenario, FeedHoldAndResumeMidMotion) {
   EXPECT_NEAR(b.client.query_status(seconds(1)).numbers("p", 3)[1], 80, 10) << done;
 }
 
+// A motion sent while another runs is checked (over a second on the Mega) with the control
+// cycles going on: the running motion is not cut by the deadman, no monitor trips when it
+// resumes, and both motions complete where they were sent.
+TEST(FirmwareScenario, AMotionQueuedWhileAnotherRunsKeepsTheLoopCycling) {
+  HilBoard b;
+  b.boot();
+  b.calibrate_for_motion();
+  b.client.request_ok("move 475 -60 600 60", seconds(10));
+  b.arm.run_for(0.6);
+  EXPECT_EQ(b.client.query_status(seconds(1)).text("state"), "moving");
+  b.arm.monitor().clear();
+  const double t0 = b.arm.now_s();
+  b.client.request_ok("move 475 60 600 60", seconds(10));
+  const double check_s = b.arm.now_s() - t0;
+  EXPECT_GT(check_s, 0.1) << "the check is long on the Mega: what this test is about";
+  // The loop kept its 100 Hz while the command was checked: no gap between two cycle starts
+  // longer than two periods (the deadman cuts the bridges after 40 ms).
+  EXPECT_LT(b.arm.monitor().longest_gap(), 2u * 160000u) << "check took " << check_s << " s";
+  const std::string first = b.client.wait_event("motion_complete", seconds(10));
+  const std::string second = b.client.wait_event("motion_complete", seconds(10));
+  const link::StatusFields st = b.client.query_status(seconds(1));
+  EXPECT_EQ(st.text("state"), "idle") << first << " / " << second;
+  EXPECT_NEAR(st.numbers("p", 3)[1], 60, 1.0);
+}
+
 TEST(FirmwareScenario, GripperPulsesOnTheServoPin) {
   HilBoard b;
   b.boot();

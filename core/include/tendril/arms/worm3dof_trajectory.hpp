@@ -13,6 +13,7 @@
 #include "tendril/motion/otg.hpp"
 #include "tendril/motion/point_mode.hpp"
 #include "tendril/port/math.hpp"
+#include "tendril/port/yield.hpp"
 #include "tendril/status.hpp"
 
 namespace tendril {
@@ -56,9 +57,10 @@ struct TrajectoryCheck {
 
 // Samples `traj` uniformly at most `step_s` apart (first and last sample at its ends), solves IK at each sample and checks the
 // drive axes by finite differences. The IK keeps theta1 continuous through the base axis.
-template <typename T, typename Traj>
+// `yield` is called after every sample (port/yield.hpp).
+template <typename T, typename Traj, typename Yield = NoYield>
 inline TrajectoryCheck<T> check(const Model<T>& m, const Traj& traj,
-                                const AxisMotionLimits<T>& lim, T step_s) {
+                                const AxisMotionLimits<T>& lim, T step_s, Yield yield = Yield{}) {
   TrajectoryCheck<T> r{};
   r.status = Status::Ok;
   if (!(step_s > 0)) {
@@ -112,6 +114,7 @@ inline TrajectoryCheck<T> check(const Model<T>& m, const Traj& traj,
       }
     }
     if (r.status != Status::Ok) return r;
+    yield();
   }
   return r;
 }

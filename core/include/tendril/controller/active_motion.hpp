@@ -22,6 +22,7 @@
 #include "tendril/motion/otg.hpp"
 #include "tendril/motion/path.hpp"
 #include "tendril/port/math.hpp"
+#include "tendril/port/yield.hpp"
 #include "tendril/protocol/messages.hpp"
 #include "tendril/status.hpp"
 
@@ -115,12 +116,12 @@ inline Status plan_line(const Vec3<T>& a, const Vec3<T>& b, T speed, const PlanL
 // Checks a Cartesian trajectory on the soft model; Ok or the first offending sample. A
 // trajectory refused for a drive limit is scanned on for a target outside the joint ranges,
 // which is reported instead: going slower cures the first, nothing cures the second.
-template <typename T>
+template <typename T, typename Yield = NoYield>
 inline Fault<T> check_cartesian(const worm3dof::Model<T>& soft,
                                 const motion::CartesianTrajectory<T, k_path_capacity>& tr,
-                                const PlanLimits<T>& lim) {
+                                const PlanLimits<T>& lim, Yield yield = Yield{}) {
   const T step = check_step_s(tr.duration());
-  const worm3dof::TrajectoryCheck<T> c = worm3dof::check(soft, tr, lim.axis, step);
+  const worm3dof::TrajectoryCheck<T> c = worm3dof::check(soft, tr, lim.axis, step, yield);
   if (c.status == Status::Infeasible) {
     worm3dof::IkOptions<T> opt = worm3dof::default_ik_options<T>();
     for (T t = c.time_s; t < tr.duration() + step; t += step) {
@@ -128,6 +129,7 @@ inline Fault<T> check_cartesian(const worm3dof::Model<T>& soft,
           worm3dof::inverse(soft, tr.position(math::min(t, tr.duration())), opt);
       if (ik.status != Status::Ok) return ik_fault(ik, ik.status);
       opt.theta1_on_axis_rad = ik.q[0];
+      yield();
     }
   }
   return trajectory_fault(soft, c);
@@ -140,11 +142,11 @@ constexpr usize k_joint_move_samples = 40;
 // if its endpoint would pass lim.endpoint_speed (speed, acceleration and jerk scaled by
 // 1/k, 1/k^2, 1/k^3 give the same motion k times slower). `peak_m_s` receives the endpoint's
 // peak speed (sampled). With `soft` non-null, every sample is checked against its ranges.
-template <typename T>
+template <typename T, typename Yield = NoYield>
 inline Fault<T> plan_joint_move(const worm3dof::Model<T>& m, const worm3dof::Joints<T>& q0,
                                 const worm3dof::Joints<T>& q1, T speed, const PlanLimits<T>& lim,
                                 const worm3dof::Model<T>* soft, motion::Trajectory<T, 3>& out,
-                                T& peak_m_s) {
+                                T& peak_m_s, Yield yield = Yield{}) {
   worm3dof::AxisMotionLimits<T> al = lim.axis;
   for (usize i = 0; i < 3; ++i) al.speed[i] = math::min(speed, lim.axis.speed[i]);
   for (int pass = 0; pass < 2; ++pass) {
@@ -169,6 +171,7 @@ inline Fault<T> plan_joint_move(const worm3dof::Model<T>& m, const worm3dof::Joi
       const Vec3<T> p = worm3dof::forward(m, q).p_m;
       peak_m_s = math::max(peak_m_s, norm(p - prev) / h);
       prev = p;
+      yield();
     }
     // Sampled differences under-read the peak a little: keep 5 % clear of the cap.
     const T cap = lim.endpoint_speed * static_cast<T>(0.95);
@@ -184,11 +187,12 @@ inline Fault<T> plan_joint_move(const worm3dof::Model<T>& m, const worm3dof::Joi
 }
 
 // Checks `e` as it would run from `from`, and gives the pose where it ends. Refuses (before
-// anything moves) with the first limit it would break.
-template <typename T>
+// anything moves) with the first limit it would break. `yield` is called between the check's
+// samples (port/yield.hpp); `from` is copied first, as what yield runs may move it.
+template <typename T, typename Yield = NoYield>
 inline Fault<T> check_entry(const worm3dof::Model<T>& m, const worm3dof::Model<T>& soft,
-                            const MotionEntry<T>& e, const Pose<T>& from, const PlanLimits<T>& lim,
-                            Pose<T>& end) {
+                            const MotionEntry<T>& e, const Pose<T> from, const PlanLimits<T>& lim,
+                            Pose<T>& end, Yield yield = Yield{}) {
   motion::CartesianTrajectory<T, k_path_capacity> tr;
   switch (e.kind) {
     case MotionKind::Line: {
@@ -196,7 +200,7 @@ inline Fault<T> check_entry(const worm3dof::Model<T>& m, const worm3dof::Model<T
         return make_fault(Status::InvalidArgument, 4, e.speed * static_cast<T>(1000),
                           static_cast<T>(0));
       }
-      const Fault<T> f = check_cartesian(soft, tr, lim);
+      const Fault<T> f = check_cartesian(soft, tr, lim, yield);
       if (f.raised()) return f;
       const worm3dof::IkResult<T> ik = worm3dof::inverse(soft, e.target);
       if (ik.status != Status::Ok) return ik_fault(ik, ik.status);
@@ -213,7 +217,7 @@ inline Fault<T> check_entry(const worm3dof::Model<T>& m, const worm3dof::Model<T
       }
       motion::Trajectory<T, 3> jt;
       T peak = 0;
-      const Fault<T> f = plan_joint_move(m, from.q, q1, e.speed, lim, &soft, jt, peak);
+      const Fault<T> f = plan_joint_move(m, from.q, q1, e.speed, lim, &soft, jt, peak, yield);
       if (f.raised()) return f;
       end = Pose<T>{worm3dof::forward(m, q1).p_m, q1};
       return no_fault<T>();
@@ -228,14 +232,14 @@ inline Fault<T> check_entry(const worm3dof::Model<T>& m, const worm3dof::Model<T
         return make_fault(Status::InvalidArgument, 0, e.speed * static_cast<T>(1000),
                           static_cast<T>(0));
       }
-      Fault<T> f = check_cartesian(soft, tr, lim);
+      Fault<T> f = check_cartesian(soft, tr, lim, yield);
       if (f.raised()) return f;
       const T speed = math::min(stored_path_speed_m_s<T>(), lim.endpoint_speed);
       if (plan_stored(e.shape, speed, lim.path_accel, lim.path_jerk, tr) != Status::Ok) {
         return make_fault(Status::InvalidArgument, 0, speed * static_cast<T>(1000),
                           static_cast<T>(0));
       }
-      f = check_cartesian(soft, tr, lim);
+      f = check_cartesian(soft, tr, lim, yield);
       if (f.raised()) return f;
       const Vec3<T> last = tr.position(tr.duration());
       const worm3dof::IkResult<T> ik = worm3dof::inverse(soft, last);

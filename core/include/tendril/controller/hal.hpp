@@ -22,6 +22,12 @@
 //       Reads n bytes of stored parameters; false if the storage cannot be read at all.
 //   bool store_params(const u8* src, usize n);
 //       Writes n bytes of parameters; false on a write failure.
+//   void run_due_cycles();
+//       Called between the steps of a long command (a motion's check takes over a second on
+//       the Mega): where the control cycles run in the same thread as the commands, run the
+//       cycles that have fallen due, so that a motion under way goes on. The controller is then
+//       re-entered by step() in the middle of the command, which re-checks what it assumed
+//       afterwards (queue_motion). Where cycles run on their own (the PC, the tests), nothing.
 //
 // Time is not read from the HAL: the caller passes the time into every controller call.
 #pragma once
@@ -41,6 +47,7 @@ struct NullHal {
   void write_gripper_us(u16) {}
   bool load_params(u8*, usize) { return false; }
   bool store_params(const u8*, usize) { return true; }
+  void run_due_cycles() {}
 };
 
 }  // namespace controller

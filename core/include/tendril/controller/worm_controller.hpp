@@ -63,6 +63,12 @@ constexpr u32 k_still_us = 100000;
 constexpr u32 k_fk_period_us = 10000;
 // Time constant of the measured axis speeds behind the drive map's back-EMF (s).
 constexpr float k_speed_filter_s = 0.003f;
+
+// A motion's start is taken as unchanged while no joint moved by more than this (rad; under
+// a fifth of an encoder count: 12 320 counts a gearmotor turn, before the belts) during its
+// check; it is checked again otherwise, at most this many times.
+constexpr float k_same_start_rad = 1e-4f;
+constexpr u8 k_start_rechecks = 3;
 // A drive request within this current of zero coasts (A): the worm gears hold the arm.
 constexpr float k_zero_current_a = 0.002f;
 // After a fault, and when a jog ends, the motors are braked (shorted through the bridge) until
@@ -317,6 +323,16 @@ class WormController {
     const Joints q = worm3dof::complete(model_, model_.canonical_rad[0], model_.canonical_rad[1],
                                         model_.canonical_rad[2]);
     return Pose<T>{worm3dof::forward(model_, q).p_m, q};
+  }
+
+  // Whether a motion checked from `a` may start from `b`: the two differ by less than the
+  // encoders resolve (the arm held still, or the end of the motion before, as planned and as
+  // reached by IK).
+  static bool same_start(const Pose<T>& a, const Pose<T>& b) {
+    for (usize i = 0; i < 4; ++i) {
+      if (math::fabs(a.q[i] - b.q[i]) > static_cast<T>(k_same_start_rad)) return false;
+    }
+    return true;
   }
 
   Pose<T> measured_pose() const { return Pose<T>{worm3dof::forward(model_, q_meas_).p_m, q_meas_}; }

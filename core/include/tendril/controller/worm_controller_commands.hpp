@@ -54,13 +54,31 @@ typename WormController<T, Hal>::Reply WormController<T, Hal>::queue_motion(
       e.speed = deg(speed);
     }
   }
-  if (queue_.full()) {
-    return refuse(Status::QueueFull, 0, static_cast<T>(k_queue_capacity),
-                  static_cast<T>(k_queue_capacity));
-  }
+  // The check takes long on the Mega, which runs the control cycles due meanwhile
+  // (run_due_cycles()): a motion under way goes on, and may end, fault or be stopped. What the
+  // check assumed is looked at again after it: the gate, the queue's room, and the start,
+  // which is checked again if it moved (the arm came to rest elsewhere, a stop).
+  const auto cycles = [this] { hal_.run_due_cycles(); };
   Pose<T> end;
-  const Fault<T> f = check_entry(model_, soft_, e, plan_end_, plan_limits(), end);
-  if (f.raised()) return refuse(f);
+  for (u8 attempt = 0;; ++attempt) {
+    if (queue_.full()) {
+      return refuse(Status::QueueFull, 0, static_cast<T>(k_queue_capacity),
+                    static_cast<T>(k_queue_capacity));
+    }
+    const Pose<T> from = plan_end_;
+    const Fault<T> f = check_entry(model_, soft_, e, from, plan_limits(), end, cycles);
+    const Reply again = motion_gate();
+    if (again.status != Status::Ok) return again;
+    if (queue_.full()) continue;  // refused above
+    if (f.raised()) return refuse(f);
+    if (same_start(from, plan_end_)) break;
+    if (attempt == k_start_rechecks) {
+      // Still moving after so many checks (an arm that does not come to rest): refused, the
+      // detail is how far the start moved during the last one (mm).
+      return refuse(Status::NotAllowed, 0,
+                    norm(plan_end_.p_m - from.p_m) * static_cast<T>(1000), static_cast<T>(0));
+    }
+  }
   queue_.push(e);
   plan_end_ = end;
   if (state_ == protocol::State::Idle) start_next();

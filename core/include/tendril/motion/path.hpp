@@ -85,10 +85,8 @@ struct Path {
         const T len = length_m;
         const T f = len > 0 ? math::clamp(s / len, static_cast<T>(0), static_cast<T>(1)) : static_cast<T>(0);
         const T ang = f * sweep_rad;
-        // The table-based pair is exact to float rounding within 50 rad (8 turns).
-        const math::SinCos<T> sc = math::fabs(ang) < static_cast<T>(50)
-                                       ? math::fast_sincos(ang)
-                                       : math::SinCos<T>{math::sin(ang), math::cos(ang)};
+        // The table-based pair is exact to float rounding for every finite angle.
+        const math::SinCos<T> sc = math::fast_sincos(ang);
         return a + (radius_m * sc.c) * u + (radius_m * sc.s) * v;
       }
       case PathKind::Polyline: {

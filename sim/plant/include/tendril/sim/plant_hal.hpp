@@ -36,6 +36,7 @@ class PlantHal {
   void write_gripper_us(u16 pulse_us);
   bool load_params(u8* dst, usize n);
   bool store_params(const u8* src, usize n);
+  void run_due_cycles() {}  // the simulation steps the controller itself
 
   // --- The simulation's side ---
   Plant& plant() { return plant_; }
