@@ -100,7 +100,10 @@ class MainLoop {
     // the two has already given the controller a later time, and time must not go back.
     const u32 t = clock::micros();
     u8 b;
-    while (uart::read_realtime(b)) realtime(b, t, outer);
+    // Status queries are only counted here and answered after the step: an answer may wait
+    // for room in the transmit ring and run the cycles that fall due meanwhile, which would
+    // step the controller past t before this cycle's step(t).
+    while (uart::read_realtime(b)) realtime(b, t, false);
     ctl_.step(t);
     set_low(pins::loop_busy());
     clock::set_period_us(ctl_.loop_period_us());

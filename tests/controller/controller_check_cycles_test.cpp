@@ -108,5 +108,23 @@ TYPED_TEST(ControllerCheckCycles, AStartThatMovedIsCheckedAgainAndOneThatKeepsMo
   EXPECT_EQ(rig.ctl.status().queued, 0u);
 }
 
+// A step with a time before the last one (a caller that ran a cycle while another waited to
+// step) is ignored: the motion's time must not leap by the clock's whole range.
+TYPED_TEST(ControllerCheckCycles, AStepEarlierThanTheLastIsIgnored) {
+  using T = TypeParam;
+  test::Rig<T> rig;
+  rig.calibrated();
+  ASSERT_EQ(rig.send(Verb::Move, {475, 40, 600, 60}).status, Status::Ok);
+  rig.run(0.2);
+  const auto before = rig.ctl.status();
+  rig.ctl.step(rig.now - 3000);  // 3 ms back
+  const auto after = rig.ctl.status();
+  EXPECT_EQ(after.state, State::Moving);
+  for (usize i = 0; i < 3; ++i) EXPECT_EQ(after.target_joints_deg[i], before.target_joints_deg[i]);
+  EXPECT_EQ(rig.count(EventKind::AlarmRaised), 0);
+  ASSERT_TRUE(rig.run_until([&] { return rig.count(EventKind::MotionComplete) == 1; }, 5));
+  EXPECT_NEAR(rig.true_endpoint()[1], 0.040, 0.001);
+}
+
 }  // namespace
 }  // namespace tendril::controller

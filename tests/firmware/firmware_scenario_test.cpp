@@ -131,6 +131,47 @@ TEST(FirmwareScenario, AMotionQueuedWhileAnotherRunsKeepsTheLoopCycling) {
   EXPECT_NEAR(st.numbers("p", 3)[1], 60, 1.0);
 }
 
+// The host's bytes at the MCU cycles they reached the board in a session of the `tendril`
+// CLI with tendril-hil (status, the Mega's settings, calibrate, a move with the CLI's
+// keep-alive status queries). A status query found pending at a cycle's start was answered
+// there, before the step; the answer waited for room in the transmit ring and ran the next
+// cycle meanwhile, so the controller was then stepped at an earlier time than that cycle's:
+// the motion's time leapt to its end and the collision monitor stopped the arm (514). Now the
+// query is answered after the step, and the move completes.
+TEST(FirmwareScenario, AStatusQueryAtACyclesStartDoesNotSendTheControllerBackInTime) {
+  struct Input {
+    u64 cycle;
+    const char* bytes;
+  };
+  const Input host[] = {
+      {1970801, "\n?"},
+      {2832001, "\nset loop_hz 100\n"},
+      {3200001, "\nset pid1_kp 7\n"},
+      {3682001, "\nset pid2_kp 7\n"},
+      {4178080, "\nset pid3_kp 7\n"},
+      {4676672, "\nset pid1_ki 10\n"},
+      {5189601, "\nset pid2_ki 10\n"},
+      {5762001, "\nset pid3_ki 10\n"},
+      {6257920, "\ncalibrate\n"},
+      {6343888, "?"},
+      {7411201, "\n"},
+      {7538593, "move 475 40 600\n"},
+      {12096000, "?"},
+      {12923616, "?"},
+  };
+  hil::MegaArm arm;
+  std::string out;
+  for (const Input& in : host) {
+    arm.board().run_until(in.cycle);
+    out += arm.board().take_uart_output();
+    arm.send(in.bytes);
+  }
+  arm.board().run_until(2 * 16000000ull);
+  out += arm.board().take_uart_output();
+  EXPECT_EQ(out.find("event alarm"), std::string::npos) << out;
+  EXPECT_NE(out.find("event motion_complete"), std::string::npos) << out;
+}
+
 TEST(FirmwareScenario, GripperPulsesOnTheServoPin) {
   HilBoard b;
   b.boot();

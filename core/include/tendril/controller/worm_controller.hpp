@@ -150,7 +150,8 @@ class WormController {
     if (boot.raised()) raise(boot);
   }
 
-  // One control cycle at now_us (call every loop_period_us()).
+  // One control cycle at now_us (call every loop_period_us()). A now_us before the last
+  // step's is ignored.
   void step(u32 now_us);
 
   u32 loop_period_us() const { return period_us_; }

@@ -2,7 +2,8 @@
 // worm_controller.hpp; not a header to include on its own).
 //
 // Order within a cycle, each fault ending it with the outputs off:
-//   1. time step from the timestamps (u32 differences survive the clock's wrap);
+//   1. time step from the timestamps (u32 differences survive the clock's wrap; a time
+//      before the last step's ends the call);
 //   2. encoders: plausibility of the jump, then axis and joint angles; every 10 ms the
 //      endpoint by FK and the speed monitor;
 //   3. the link watchdog (a controlled stop, or at once when jogging);
@@ -21,6 +22,10 @@ template <typename T, typename Hal>
 void WormController<T, Hal>::step(u32 now_us) {
   if (!begun_) return;
   const u32 dt_us = first_step_ ? period_us_ : now_us - last_us_;
+  // A time before the last step's (the difference wraps past half the clock's range) is the
+  // caller's mistake, not 71 minutes passing: the step is ignored rather than run with a time
+  // step that would send every motion to its end at once.
+  if (!first_step_ && dt_us >= 0x80000000u) return;
   first_step_ = false;
   last_us_ = now_us;
   if (dt_us == 0) return;
