@@ -40,6 +40,26 @@ TYPED_TEST(LxState, CalibrateLearnsTheDriveOffsetsAtTheReferencePose) {
   for (usize i = 0; i < 6; ++i) EXPECT_NEAR(r.c.measured()[i], ref[i], 1e-4) << i;
 }
 
+// A step with a time before the last one is ignored: the arm's motion time must not leap by
+// the clock's range.
+TYPED_TEST(LxState, AStepEarlierThanTheLastIsIgnored) {
+  using T = TypeParam;
+  LxRig<T> r;
+  r.run(0.05);
+  ASSERT_EQ(r.reply("calibrate"), "ok");
+  ASSERT_EQ(r.reply("joints 300 800 0 60 0 0"), "ok");
+  r.run(0.2);
+  const auto before = r.c.status();
+  r.c.step(r.now - 5000);  // 5 ms back
+  const auto after = r.c.status();
+  EXPECT_EQ(after.state, before.state);
+  EXPECT_EQ(after.time_s, before.time_s) << "the controller's time did not move";
+  for (usize i = 0; i < 6; ++i) EXPECT_EQ(after.target_joints[i], before.target_joints[i]) << i;
+  EXPECT_FALSE(r.has_line("event alarm"));
+  r.run(0.1);
+  EXPECT_GT(r.c.status().time_s, before.time_s);
+}
+
 TYPED_TEST(LxState, UncalibratedDrivesHoldWhereTheyStood) {
   using T = TypeParam;
   LxRig<T> r;

@@ -33,6 +33,9 @@ namespace controller {
 template <typename T, typename H>
 void LingxtendController<T, H>::step(u32 now_us) {
   const u32 dt_us = first_step_ ? period_us_ : now_us - last_us_;
+  // A time before the last step's (the difference wraps past half the clock's range) is the
+  // caller's mistake: the step is ignored, as the worm controller does.
+  if (!first_step_ && dt_us >= 0x80000000u) return;
   first_step_ = false;
   last_us_ = now_us;
   uptime_us_ += dt_us;
