@@ -48,6 +48,7 @@
 #pragma once
 
 #include "tendril/port/math.hpp"
+#include "tendril/port/progmem.hpp"
 #include "tendril/port/types.hpp"
 
 namespace tendril {
@@ -236,51 +237,12 @@ inline const RecipTable& recip_table() {
   return t;
 }
 
-// Table reads: program memory on the AVR (lpm), plain loads elsewhere.
-inline u32 pgm_u32(const void* p) {
-  u32 v;
-#if defined(__AVR__)
-  __asm__("lpm %A0, Z+\n\tlpm %B0, Z+\n\tlpm %C0, Z+\n\tlpm %D0, Z" : "=r"(v), "+z"(p));
-#else
-  __builtin_memcpy(&v, p, sizeof v);
-#endif
-  return v;
-}
-inline u16 pgm_u16(const void* p) {
-  u16 v;
-#if defined(__AVR__)
-  __asm__("lpm %A0, Z+\n\tlpm %B0, Z" : "=r"(v), "+z"(p));
-#else
-  __builtin_memcpy(&v, p, sizeof v);
-#endif
-  return v;
-}
-inline i16 pgm_i16(const void* p) {
-  return static_cast<i16>(pgm_u16(p));
-}
-// Three bytes, the first the most significant.
-inline u32 pgm_u24_be(const void* p) {
-  u32 v;
-#if defined(__AVR__)
-  __asm__("lpm %C0, Z+\n\tlpm %B0, Z+\n\tlpm %A0, Z\n\tclr %D0" : "=r"(v), "+z"(p));
-#else
-  const u8* b = static_cast<const u8*>(p);
-  v = static_cast<u32>(b[0]) << 16 | static_cast<u32>(b[1]) << 8 | b[2];
-#endif
-  return v;
-}
-// Four bytes, the first the most significant.
-inline u32 pgm_u32_be(const void* p) {
-  u32 v;
-#if defined(__AVR__)
-  __asm__("lpm %D0, Z+\n\tlpm %C0, Z+\n\tlpm %B0, Z+\n\tlpm %A0, Z" : "=r"(v), "+z"(p));
-#else
-  const u8* b = static_cast<const u8*>(p);
-  v = static_cast<u32>(b[0]) << 24 | static_cast<u32>(b[1]) << 16 | static_cast<u32>(b[2]) << 8 |
-      b[3];
-#endif
-  return v;
-}
+// Table reads (port/progmem.hpp), under the names this file uses.
+using ::tendril::pgm_i16;
+using ::tendril::pgm_u16;
+using ::tendril::pgm_u24_be;
+using ::tendril::pgm_u32;
+using ::tendril::pgm_u32_be;
 
 // Widening 16x16 products. On the AVR, inline: four hardware 8x8 multiplies each (avr-gcc's
 // own choice is a libgcc call with fixed registers, or, for a half taken from a 32-bit value, the

@@ -5,7 +5,7 @@
 // parameter names and units) are therefore objects placed in program memory (sections
 // .progmem.data.*, which lie in the first 64 KiB of flash, where `lpm` reaches). A pointer into
 // such a table is not a RAM address there: its bytes are read only through flash_char() (an
-// `lpm` on the AVR, a plain load elsewhere) or flash_copy(). On the host the tables are
+// `lpm` on the AVR, a plain load elsewhere: port/progmem.hpp) or flash_copy(). On the host the tables are
 // ordinary constants and the same pointers are ordinary pointers.
 //
 // FlashText marks such a pointer in a signature, so that LineBuffer::put() (text.hpp) picks the
@@ -14,6 +14,7 @@
 // of an inline function's static into one object and never copies its characters to RAM.
 #pragma once
 
+#include "tendril/port/progmem.hpp"
 #include "tendril/port/types.hpp"
 
 namespace tendril {
@@ -32,13 +33,7 @@ struct FlashChars {
 
 // The character at p, a pointer into program memory.
 inline char flash_char(const char* p) {
-#if defined(__AVR__)
-  char c;
-  __asm__("lpm %0, Z" : "=r"(c) : "z"(p));
-  return c;
-#else
-  return *p;
-#endif
+  return static_cast<char>(pgm_u8(p));
 }
 
 // A copy of the object at `src` in program memory (a trivially copyable table entry).
