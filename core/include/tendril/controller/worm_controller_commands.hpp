@@ -60,16 +60,15 @@ typename WormController<T, Hal>::Reply WormController<T, Hal>::queue_motion(
   // which is checked again if it moved (the arm came to rest elsewhere, a stop).
   const auto cycles = [this] { hal_.run_due_cycles(); };
   Pose<T> end;
+  const Reply full = refuse(Status::QueueFull, 0, static_cast<T>(k_queue_capacity),
+                            static_cast<T>(k_queue_capacity));
   for (u8 attempt = 0;; ++attempt) {
-    if (queue_.full()) {
-      return refuse(Status::QueueFull, 0, static_cast<T>(k_queue_capacity),
-                    static_cast<T>(k_queue_capacity));
-    }
+    if (queue_.full()) return full;
     const Pose<T> from = plan_end_;
     const Fault<T> f = check_entry(model_, soft_, e, from, plan_limits(), end, cycles);
     const Reply again = motion_gate();
     if (again.status != Status::Ok) return again;
-    if (queue_.full()) continue;  // refused above
+    if (queue_.full()) return full;
     if (f.raised()) return refuse(f);
     if (same_start(from, plan_end_)) break;
     if (attempt == k_start_rechecks) {
