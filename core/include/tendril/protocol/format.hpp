@@ -178,10 +178,11 @@ void put_key(LineBuffer<C>& b, const Tiny& key) {
   b.put('=');
 }
 
-template <typename T, usize C>
-void put_vector(LineBuffer<C>& b, const Tiny& key, const T (&v)[3]) {
+// " KEY=v1,v2,..." with the protocol's decimals.
+template <typename T, usize C, usize N>
+void put_vector(LineBuffer<C>& b, const Tiny& key, const T (&v)[N]) {
   put_key(b, key);
-  for (usize i = 0; i < 3; ++i) {
+  for (usize i = 0; i < N; ++i) {
     if (i > 0) b.put(',');
     b.put_fixed(v[i], k_value_decimals);
   }
@@ -195,24 +196,35 @@ void put_flag(LineBuffer<C>& b, const Tiny& key, bool on) {
 
 // status state=... cal=... q=... p=... tq=... tp=... fault=... queue=... hold=... reduced=...
 // grip=... t=...
-template <typename T, usize C>
-void format_status(LineBuffer<C>& b, const StatusReport<T>& s) {
+// The part every arm's status line shares: "status state=... cal=... q=... p=... tq=...
+// tp=... fault=..." (the joints as many as the arm has).
+template <typename T, usize C, usize J>
+void put_status_head(LineBuffer<C>& b, State state, bool calibrated, const T (&q)[J],
+                     const T (&p_mm)[3], const T (&target_q)[J], const T (&target_mm)[3],
+                     Status fault) {
   const Texts& x = texts();
   b.clear();
   b.put(x.status);
   put_key(b, x.key_state);
-  b.put(state_word(s.state));
-  put_flag(b, x.key_cal, s.calibrated);
-  put_vector(b, x.key_q, s.joints_deg);
-  put_vector(b, x.key_p, s.position_mm);
-  put_vector(b, x.key_tq, s.target_joints_deg);
-  put_vector(b, x.key_tp, s.target_mm);
+  b.put(state_word(state));
+  put_flag(b, x.key_cal, calibrated);
+  put_vector(b, x.key_q, q);
+  put_vector(b, x.key_p, p_mm);
+  put_vector(b, x.key_tq, target_q);
+  put_vector(b, x.key_tp, target_mm);
   put_key(b, x.key_fault);
-  if (s.fault == Status::Ok) {
+  if (fault == Status::Ok) {
     b.put(x.none);
   } else {
-    b.put(status_text(s.fault));
+    b.put(status_text(fault));
   }
+}
+
+template <typename T, usize C>
+void format_status(LineBuffer<C>& b, const StatusReport<T>& s) {
+  const Texts& x = texts();
+  put_status_head(b, s.state, s.calibrated, s.joints_deg, s.position_mm, s.target_joints_deg,
+                  s.target_mm, s.fault);
   put_key(b, x.key_queue);
   b.put_uint(s.queued);
   put_flag(b, x.key_hold, s.feed_hold);

@@ -149,39 +149,13 @@ void format_error(LineBuffer<C>& b, Status s, const Detail<T>& d, const ErrorCon
   if (!put_lx_message(b, s, d, c.has_request)) put_detail_message(b, s, d, c);
 }
 
-template <typename T, usize C, usize N>
-void put_values(LineBuffer<C>& b, const Tiny& key, const T (&v)[N]) {
-  put_key(b, key);
-  for (usize i = 0; i < N; ++i) {
-    if (i > 0) b.put(',');
-    b.put_fixed(v[i], k_value_decimals);
-  }
-}
-
 template <typename T, usize C>
 void format_status(LineBuffer<C>& b, const StatusReport<T>& s) {
   const Texts& x = texts();
-  b.clear();
-  b.put(x.status);
-  put_key(b, x.key_state);
-  b.put(state_word(s.state));
-  put_flag(b, x.key_cal, s.calibrated);
-  put_values(b, x.key_q, s.joints);
-  put_values(b, x.key_p, s.position_mm);
-  put_values(b, x.key_tq, s.target_joints);
-  put_values(b, x.key_tp, s.target_mm);
-  put_key(b, x.key_fault);
-  if (s.fault == Status::Ok) {
-    b.put(x.none);
-  } else {
-    b.put(status_text(s.fault));
-  }
+  put_status_head(b, s.state, s.calibrated, s.joints, s.position_mm, s.target_joints, s.target_mm,
+                  s.fault);
   put_flag(b, x.key_hold, s.holding_pose);
-  put_key(b, lx_texts().key_base);
-  for (usize i = 0; i < 3; ++i) {
-    if (i > 0) b.put(',');
-    b.put_fixed(s.base[i], k_value_decimals);
-  }
+  put_vector(b, lx_texts().key_base, s.base);
   b.put(x.key_t);
   b.put_fixed(s.time_s, k_time_decimals);
 }
