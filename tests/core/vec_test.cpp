@@ -1,10 +1,13 @@
 // Fixed-size linear algebra of the core against hand-worked results.
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <limits>
 #include <random>
 
 #include "tendril/math/vec.hpp"
 #include "tendril/port/math.hpp"
+#include "support/sweep.hpp"
 
 namespace tendril {
 namespace {
@@ -55,6 +58,37 @@ TEST(PortMath, WrapAngle) {
   EXPECT_NEAR(math::wrap_angle(3 * math::pi<double>()), math::pi<double>(), 1e-12);
   EXPECT_NEAR(math::wrap_angle(-math::pi<double>()), math::pi<double>(), 1e-12);
   EXPECT_NEAR(math::wrap_angle(0.5), 0.5, 0);
+}
+
+// Any angle, however large, wraps in constant time into (-pi, pi] onto the same direction; a
+// non-finite one gives NaN. 1e20 rad once looped for ever (2 pi is below its rounding step).
+template <typename T>
+void check_wrap_any_size() {
+  const T pi = math::pi<T>();
+  std::mt19937 rng(test::sweep_seed());
+  std::uniform_real_distribution<double> mantissa(-1, 1);
+  std::uniform_int_distribution<int> exponent(-3, 38);
+  for (long i = 0; i < test::sweep_count(20000); ++i) {
+    const T a = static_cast<T>(mantissa(rng) * std::pow(10.0, exponent(rng)));
+    const T w = math::wrap_angle(a);
+    ASSERT_GT(w, -pi) << "sample " << i << ": " << a;
+    ASSERT_LE(w, pi) << "sample " << i << ": " << a;
+    // The same direction: a - w is a whole number of turns (to the angle's own rounding).
+    const double turns = (static_cast<double>(a) - static_cast<double>(w)) / (2 * M_PI);
+    const double tol = 1e-6 + 4 * std::fabs(static_cast<double>(a)) *
+                                  static_cast<double>(std::numeric_limits<T>::epsilon()) / (2 * M_PI);
+    ASSERT_NEAR(turns, std::round(turns), tol) << "sample " << i << ": " << a;
+  }
+  EXPECT_TRUE(std::isnan(math::wrap_angle(std::numeric_limits<T>::infinity())));
+  EXPECT_TRUE(std::isnan(math::wrap_angle(-std::numeric_limits<T>::infinity())));
+  EXPECT_TRUE(std::isnan(math::wrap_angle(std::numeric_limits<T>::quiet_NaN())));
+  EXPECT_LE(std::fabs(math::wrap_angle(static_cast<T>(1e20))), pi);
+  EXPECT_LE(std::fabs(math::wrap_angle(std::numeric_limits<T>::max())), pi);
+}
+
+TEST(PortMath, WrapAngleOfAnySizeEndsAndKeepsTheDirection) {
+  check_wrap_any_size<double>();
+  check_wrap_any_size<float>();
 }
 
 TEST(PortMath, FloatAndDoubleAgree) {

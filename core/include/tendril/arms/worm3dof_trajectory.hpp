@@ -43,6 +43,9 @@ enum class Quantity : u8 {
   Jerk = 3,          // a drive axis's jerk
 };
 
+// The most samples check() takes of one trajectory.
+constexpr u32 k_max_check_samples = static_cast<u32>(1) << 22;
+
 template <typename T>
 struct TrajectoryCheck {
   Status status;      // Ok, or the IK's OutOfReach / JointLimit, or Infeasible
@@ -63,12 +66,14 @@ inline TrajectoryCheck<T> check(const Model<T>& m, const Traj& traj,
                                 const AxisMotionLimits<T>& lim, T step_s, Yield yield = Yield{}) {
   TrajectoryCheck<T> r{};
   r.status = Status::Ok;
-  if (!(step_s > 0)) {
+  // Uniform samples no further apart than step_s, the last one at the end; never more than
+  // k_max_check_samples (a duration no one means is refused, not sampled for ever).
+  const T duration = traj.duration();
+  if (!(step_s > 0) || !(duration >= 0) ||
+      !(duration / step_s < static_cast<T>(k_max_check_samples))) {
     r.status = Status::InvalidArgument;
     return r;
   }
-  // Uniform samples no further apart than step_s, the last one at the end.
-  const T duration = traj.duration();
   long n = static_cast<long>(duration / step_s);
   if (static_cast<T>(n) * step_s < duration) ++n;
   const T h = n > 0 ? duration / static_cast<T>(n) : step_s;

@@ -37,6 +37,7 @@ inline float cos(float x) { return __builtin_cos(x); }
 inline float atan2(float y, float x) { return __builtin_atan2(y, x); }
 inline float fabs(float x) { return __builtin_fabs(x); }
 inline float cbrt(float x) { return __builtin_cbrt(x); }
+inline float fmod(float x, float y) { return __builtin_fmod(x, y); }
 #else
 inline float sqrt(float x) { return __builtin_sqrtf(x); }
 inline float sin(float x) { return __builtin_sinf(x); }
@@ -44,6 +45,7 @@ inline float cos(float x) { return __builtin_cosf(x); }
 inline float atan2(float y, float x) { return __builtin_atan2f(y, x); }
 inline float fabs(float x) { return __builtin_fabsf(x); }
 inline float cbrt(float x) { return __builtin_cbrtf(x); }
+inline float fmod(float x, float y) { return __builtin_fmodf(x, y); }
 #endif
 inline double sqrt(double x) { return __builtin_sqrt(x); }
 inline double sin(double x) { return __builtin_sin(x); }
@@ -51,6 +53,7 @@ inline double cos(double x) { return __builtin_cos(x); }
 inline double atan2(double y, double x) { return __builtin_atan2(y, x); }
 inline double fabs(double x) { return __builtin_fabs(x); }
 inline double cbrt(double x) { return __builtin_cbrt(x); }
+inline double fmod(double x, double y) { return __builtin_fmod(x, y); }
 
 // A float is finite unless its exponent bits are all ones (infinity, NaN). Tested on the bits:
 // on the AVR the builtin costs two soft-float comparisons (some 90 MCU cycles).
@@ -88,12 +91,17 @@ inline T hypot(T a, T b) {
   return sqrt(a * a + b * b);
 }
 
-// Wraps an angle to (-pi, pi].
+// Wraps an angle to (-pi, pi] in constant time, whatever its size; NaN for a non-finite
+// angle. (A loop subtracting 2 pi never ends once 2 pi is below the angle's rounding step.)
 template <typename T>
 inline T wrap_angle(T a) {
   const T two_pi = static_cast<T>(2) * pi<T>();
-  while (a > pi<T>()) a -= two_pi;
-  while (a <= -pi<T>()) a += two_pi;
+  if (!(fabs(a) <= two_pi)) a = fmod(a, two_pi);  // now within [-2 pi, 2 pi], or NaN
+  if (a > pi<T>()) {
+    a -= two_pi;
+  } else if (a <= -pi<T>()) {
+    a += two_pi;
+  }
   return a;
 }
 
