@@ -167,5 +167,43 @@ TEST(EndToEnd, GarbageGetsOneReplyPerLineAndNothingMoves) {
   EXPECT_EQ(after.text("fault"), "none");
 }
 
+// A joint jogged into its soft limit cannot be crept further out by jogging and clearing
+// again: past its range it may only be jogged back, and `joints` brings it back in.
+TEST(EndToEnd, ASoftLimitCannotBeCreptPastWithJogAndClear) {
+  SimProcess sim({"--calibrated"});
+  ASSERT_FALSE(sim.port().empty());
+  CliRun r = arm(sim, {"params", "j1_max_deg", "20"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  double first_trip = 0;
+  for (int round = 0; round < 8; ++round) {
+    r = arm(sim, {"jog", "1", "+", "--duty", "50"});
+    if (round > 0) {
+      // Past the range: refused, naming the joint and the limit, and nothing turns.
+      EXPECT_EQ(r.exit_code, 5) << r.out << r.err;
+      EXPECT_NE(r.err.find("510 soft_limit"), std::string::npos) << r.err;
+      EXPECT_NEAR(status(sim)["joints_deg"][0].get<double>(), first_trip, 0.05);
+      continue;
+    }
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    nlohmann::json s = status(sim);
+    for (int i = 0; i < 400 && s["state"] != "alarm"; ++i) s = status(sim);
+    ASSERT_EQ(s["fault"], "soft_limit") << s.dump();
+    for (int i = 0; i < 20; ++i) s = status(sim);  // the brake brings it to rest
+    first_trip = s["joints_deg"][0].get<double>();
+    EXPECT_GT(first_trip, 20.0);
+    EXPECT_LT(first_trip, 24.0);
+    ASSERT_EQ(arm(sim, {"clear"}).exit_code, 0);
+  }
+  // Back toward the range is allowed; so is a joint move that brings it inside.
+  r = arm(sim, {"jog", "1", "-", "--duty", "50", "--for", "0.2"});
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_LT(status(sim)["joints_deg"][0].get<double>(), first_trip - 0.5);
+  r = arm(sim, {"joints", "10", "90", "-90"});
+  ASSERT_EQ(r.exit_code, 0) << r.err << r.out;
+  const nlohmann::json s = status(sim);
+  EXPECT_NEAR(s["joints_deg"][0].get<double>(), 10, 0.5) << s.dump();
+  EXPECT_EQ(s["fault"], "none");
+}
+
 }  // namespace
 }  // namespace tendril::e2e

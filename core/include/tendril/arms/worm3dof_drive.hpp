@@ -41,6 +41,16 @@ constexpr Vec3<T> control_from_axis(const Vec3<T>& a) {
   return Vec3<T>{{a[0], a[1], a[2] - a[1]}};
 }
 
+// Which way joint `joint` (0..3, theta4 the passive one) turns when drive axis `axis` (0..2)
+// turns forward, the others held: +1, -1 or 0 (theta2 = a1 + 90 deg, theta3 = a2 - a1 -
+// 90 deg, theta4 = theta_end - a2).
+constexpr i8 joint_sign_of_axis(usize joint, usize axis) {
+  return joint == 0   ? (axis == 0 ? 1 : 0)
+         : joint == 1 ? (axis == 1 ? 1 : 0)
+         : joint == 2 ? (axis == 1 ? -1 : axis == 2 ? 1 : 0)
+                      : (axis == 2 ? -1 : 0);
+}
+
 // Drive-axis rates from joint rates (rad/s): the same linear map as the angles.
 template <typename T>
 constexpr Vec3<T> axis_rates(const Joints<T>& qd) {

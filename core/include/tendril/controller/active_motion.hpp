@@ -186,6 +186,19 @@ inline Fault<T> plan_joint_move(const worm3dof::Model<T>& m, const worm3dof::Joi
   return no_fault<T>();
 }
 
+// `soft` with each joint range widened to take in q: a joint move that starts past a range
+// (after a jog or an alarm there) is checked as coming back, not refused at its first sample.
+// theta4's range follows theta2's and theta3's.
+template <typename T>
+inline worm3dof::Model<T> widened_to(const worm3dof::Model<T>& soft, const worm3dof::Joints<T>& q) {
+  worm3dof::Model<T> m = soft;
+  for (usize j = 0; j < 3; ++j) {
+    m.joint_rad[j].min = math::min(m.joint_rad[j].min, q[j]);
+    m.joint_rad[j].max = math::max(m.joint_rad[j].max, q[j]);
+  }
+  return m;
+}
+
 // Checks `e` as it would run from `from`, and gives the pose where it ends. Refuses (before
 // anything moves) with the first limit it would break. `yield` is called between the check's
 // samples (port/yield.hpp); `from` is copied first, as what yield runs may move it.
@@ -217,7 +230,8 @@ inline Fault<T> check_entry(const worm3dof::Model<T>& m, const worm3dof::Model<T
       }
       motion::Trajectory<T, 3> jt;
       T peak = 0;
-      const Fault<T> f = plan_joint_move(m, from.q, q1, e.speed, lim, &soft, jt, peak, yield);
+      const worm3dof::Model<T> around = widened_to(soft, from.q);
+      const Fault<T> f = plan_joint_move(m, from.q, q1, e.speed, lim, &around, jt, peak, yield);
       if (f.raised()) return f;
       end = Pose<T>{worm3dof::forward(m, q1).p_m, q1};
       return no_fault<T>();

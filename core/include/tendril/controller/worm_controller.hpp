@@ -398,7 +398,35 @@ class WormController {
   }
 
   // Position control starts from rest at the present target: no bump, no history.
+  // How far each joint is outside its soft range now (rad; negative inside).
+  T excess(usize j) const {
+    const worm3dof::Range<T>& r = limits_.soft.range[j];
+    return q_meas_[j] < r.min ? r.min - q_meas_[j] : q_meas_[j] - r.max;
+  }
+  // The allowances from where the joints stand: the margin, or 0.2 deg beyond an excess.
+  void set_excess_allowance() {
+    const T margin = deg(params_[ParamId::SoftMarginDeg]);
+    for (usize j = 0; j < 4; ++j) {
+      excess_allow_[j] = math::max(excess(j) + deg(static_cast<T>(0.2)), margin);
+    }
+  }
+  // SoftLimit: the first joint beyond its allowance; a joint coming back keeps what it gained.
+  Fault<T> check_excess() {
+    const T margin = deg(params_[ParamId::SoftMarginDeg]);
+    for (usize j = 0; j < 4; ++j) {
+      const T e = excess(j);
+      if (e > excess_allow_[j] || !math::isfinite(q_meas_[j])) {
+        const worm3dof::Range<T>& r = limits_.soft.range[j];
+        return make_fault(Status::SoftLimit, static_cast<i8>(j + 1), math::rad_to_deg(q_meas_[j]),
+                          math::rad_to_deg(q_meas_[j] < r.min ? r.min : r.max));
+      }
+      excess_allow_[j] = math::max(math::min(excess_allow_[j], e + deg(static_cast<T>(0.2))), margin);
+    }
+    return no_fault<T>();
+  }
+
   void enter_position_control() {
+    set_excess_allowance();
     for (usize i = 0; i < 3; ++i) {
       pid_[i].reset();
       const usize b = i * 5;
@@ -612,7 +640,10 @@ class WormController {
   Vec3<T> volts_{};
   i8 jog_dir_[3] = {0, 0, 0};
   T jog_duty_[3] = {0, 0, 0};
-  T jog_excess_[4] = {0, 0, 0, 0};  // per joint: how far outside its soft range a jog may go (rad)
+  // Per joint: how far outside its soft range it may be measured before alarm 510 (rad): the
+  // margin, or for a joint that starts a jog or motion outside its range, where it stood (and
+  // as it comes back, where it has come to), so that it can only come back, never creep out.
+  T excess_allow_[4] = {0, 0, 0, 0};
 
   // Monitors.
   SpeedMonitor<T> speed_;

@@ -163,17 +163,21 @@ typename WormController<T, Hal>::Reply WormController<T, Hal>::handle(const prot
       if (!(duty > 0) || !(duty <= 100)) {
         return refuse(Status::InvalidArgument, static_cast<i8>(m + 1), duty, static_cast<T>(100));
       }
+      // A joint past its soft range may only be jogged back toward it.
+      for (usize j = 0; j < 4 && calibrated_; ++j) {
+        const i8 turn = static_cast<i8>(worm3dof::joint_sign_of_axis(j, m) * r.direction);
+        const worm3dof::Range<T>& rg = limits_.soft.range[j];
+        if ((turn > 0 && q_meas_[j] > rg.max) || (turn < 0 && q_meas_[j] < rg.min)) {
+          return refuse(Status::SoftLimit, static_cast<i8>(j + 1), math::rad_to_deg(q_meas_[j]),
+                        math::rad_to_deg(turn > 0 ? rg.max : rg.min));
+        }
+      }
       if (state_ != protocol::State::Jogging) {
         brake_us_ = 0;  // a jog's braking ends when the next jog starts
         stall_.reset(raw_);
         speed_.reset();
         w_meas_ = Vec3<T>{};  // from rest
-        for (usize j = 0; j < 4; ++j) {
-          const worm3dof::Range<T> rg = worm3dof::joint_range(soft_, j);
-          const T out = q_meas_[j] < rg.min ? rg.min - q_meas_[j] : q_meas_[j] - rg.max;
-          jog_excess_[j] =
-              math::max(out + deg(static_cast<T>(0.2)), deg(params_[ParamId::SoftMarginDeg]));
-        }
+        set_excess_allowance();
         state_ = protocol::State::Jogging;
       }
       jog_dir_[m] = r.direction > 0 ? 1 : -1;

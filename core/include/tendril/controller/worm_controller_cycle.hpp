@@ -171,16 +171,9 @@ void WormController<T, Hal>::jog_cycle(u32 dt_us) {
   T duty[3];
   output_stage(v, cmd, applied, duty);
   Fault<T> f = stall_.update(duty, raw_, dt_us, stall_duty_, limits_.stall_us);
-  // A jog may bring a joint back inside its range; only going further out than the margin,
-  // or 0.2 deg further than where the jog started if that was already outside, trips.
-  for (usize j = 0; j < 4 && !f.raised() && calibrated_; ++j) {
-    const worm3dof::Range<T>& r = limits_.soft.range[j];
-    const T excess = q_meas_[j] < r.min ? r.min - q_meas_[j] : q_meas_[j] - r.max;
-    if (excess > jog_excess_[j]) {
-      f = make_fault(Status::SoftLimit, static_cast<i8>(j + 1), math::rad_to_deg(q_meas_[j]),
-                     math::rad_to_deg(q_meas_[j] < r.min ? r.min : r.max));
-    }
-  }
+  // A jog may bring a joint back inside its range; going further out than the margin, or than
+  // where it has come to if it started outside, trips.
+  if (!f.raised() && calibrated_) f = check_excess();
   if (f.raised()) {
     raise(f);
     return;
@@ -259,7 +252,7 @@ void WormController<T, Hal>::position_cycle(u32 dt_us, T dt) {
   output_stage(u, cmd, applied, duty);
 
   Fault<T> f = check_following_error(a_set_, a_meas_, limits_.follow_err_rad);
-  if (!f.raised()) f = check_soft_limits(limits_.soft, q_meas_);
+  if (!f.raised()) f = check_excess();
   const Fault<T> stall = stall_.update(duty, raw_, dt_us, stall_duty_, limits_.stall_us);
   if (!f.raised()) f = stall;
   i16 ma[3] = {0, 0, 0};
