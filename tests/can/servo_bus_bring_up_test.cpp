@@ -10,7 +10,7 @@
 namespace tendril::can::test {
 namespace {
 
-// The 34 set-up writes of node `n`, spelled out from the layout in lingxtend_bus.hpp (not from
+// The 36 set-up writes of node `n`, spelled out from the layout in lingxtend_bus.hpp (not from
 // lingxtend_setup.hpp, which the master uses): each PDO disabled, transmission type 1 (sync),
 // mapping cleared, entries, count, enabled; heartbeat 50 ms, quick stop option 2, CSP (8).
 std::vector<SdoRecord> expected_setup(u8 n) {
@@ -47,6 +47,8 @@ std::vector<SdoRecord> expected_setup(u8 n) {
       {false, 0x1A01, 0, 3, 1},
       {false, 0x1801, 1, 0x280u + n, 4},
       {false, 0x1017, 0, 50, 2},
+      {false, 0x1016, 1, 0x007F0064u, 4},  // the master's heartbeat (node 127), 100 ms
+      {false, 0x6007, 0, 1, 2},            // its loss: the fault signal
       {false, 0x605A, 0, 2, 2},
       {false, 0x6060, 0, 8, 1},
   };
@@ -107,8 +109,8 @@ TEST_F(BringUpTest, EveryDriveGetsTheExactSdoSequenceBetweenResetAndStart) {
   EXPECT_EQ(bus.sent.back().id, 0x000u);
   EXPECT_EQ(bus.sent.back().data[0], 0x01);
   EXPECT_EQ(bus.sent.back().data[1], 0x00);
-  // 1 + 6 x (5 + 34 + 2) + 1 frames; no SYNC or PDO during bring-up.
-  EXPECT_EQ(bus.sent.size(), 2u + 6u * 41u);
+  // 1 + 6 x (5 + 36 + 2) + 1 frames; no SYNC or PDO during bring-up.
+  EXPECT_EQ(bus.sent.size(), 2u + 6u * 43u);
   EXPECT_TRUE(contains(r.message, "6 drives configured")) << r.message;
 }
 
@@ -177,7 +179,7 @@ TEST_F(BringUpTest, DriveThatStopsAnsweringIsNamedWithTheTransfer) {
   EXPECT_TRUE(contains(r.message, "servo theta4 (node 6)")) << r.message;
   EXPECT_TRUE(contains(r.message, "0x1600:03")) << r.message;
   EXPECT_TRUE(contains(r.message, "no answer within 50 ms")) << r.message;
-  EXPECT_TRUE(contains(r.message, "step 11 of 41")) << r.message;
+  EXPECT_TRUE(contains(r.message, "step 11 of 43")) << r.message;
 }
 
 TEST_F(BringUpTest, NodeThatIsNotADriveIsRefused) {
@@ -223,7 +225,7 @@ TEST(ServoBusConfig, PaperRateFitsAMegabitBus) {
   const MasterResult r = ServoBusMaster::check_config(MasterConfig{}, 1000000, "can0");
   ASSERT_TRUE(r.ok()) << r.message;
   // 2995 bits per 16.667 ms (17.97 %) plus 6 x 65 bits per 50 ms (0.78 %), rounded up.
-  EXPECT_TRUE(contains(r.message, "bus load up to 18.8 %")) << r.message;
+  EXPECT_TRUE(contains(r.message, "bus load up to 19.1 %")) << r.message;
 }
 
 TEST(ServoBusConfig, PeriodThatDoesNotFitIsRefusedWithTheFigures) {
@@ -235,7 +237,7 @@ TEST(ServoBusConfig, PeriodThatDoesNotFitIsRefusedWithTheFigures) {
   EXPECT_TRUE(contains(r.message, "slcan /dev/ttyACM0 at 1000 kbit/s")) << r.message;
   EXPECT_TRUE(contains(r.message, "25 frames, 2995 bits")) << r.message;
   EXPECT_TRUE(contains(r.message, "70 % limit")) << r.message;
-  EXPECT_TRUE(contains(r.message, "shortest sync period that fits is 4.327 ms")) << r.message;
+  EXPECT_TRUE(contains(r.message, "shortest sync period that fits is 4.348 ms")) << r.message;
 }
 
 TEST(ServoBusConfig, PaperRateDoesNotFit125Kilobit) {

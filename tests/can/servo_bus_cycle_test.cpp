@@ -151,11 +151,18 @@ TEST_F(CycleTest, SetpointsAreConvertedToDriveUnits) {
   EXPECT_EQ(rpdo1_of(attempted_on(0x205, from).at(0)).mode, 10);
   EXPECT_EQ(rpdo2_of(attempted_on(0x305, from).at(0)).target_torque, 100);
   EXPECT_EQ(rpdo2_of(attempted_on(0x302, from).at(0)).target_torque, -250);
-  // Every cycle: SYNC first, then RPDO1 and RPDO2 to each drive (applied at the next SYNC).
-  EXPECT_EQ(bus.attempted.size() - from, 13u);
+  // Every cycle: SYNC first, then RPDO1 and RPDO2 to each drive (applied at the next SYNC),
+  // and the master's own heartbeat when 20 ms have passed since the last.
+  const usize n = bus.attempted.size() - from;
+  ASSERT_TRUE(n == 13u || n == 14u) << n;
   EXPECT_EQ(bus.attempted.at(from).id, 0x080u);
   EXPECT_EQ(bus.attempted.at(from).dlc, 0);
-  EXPECT_EQ(bus.attempted.back().id, 0x306u);
+  EXPECT_EQ(bus.attempted.at(from + 12).id, 0x306u);
+  if (n == 14u) {
+    EXPECT_EQ(bus.attempted.back().id, 0x77Fu);
+    EXPECT_EQ(bus.attempted.back().dlc, 1);
+    EXPECT_EQ(bus.attempted.back().data[0], 0x05);  // operational
+  }
 }
 
 TEST_F(CycleTest, FeedbackIsConvertedToSi) {
@@ -263,18 +270,24 @@ TEST_F(CycleTest, SyncsFollowTheirPeriodWhenTheLoopRunsFaster) {
 TEST_F(CycleTest, StatisticsCountFramesLoadAndLatency) {
   bring_up();
   const MasterStats before = master.stats();
+  const usize from = bus.attempted.size();
   for (int i = 0; i < 30; ++i) ASSERT_EQ(cycle().status, Status::Ok);
   const MasterStats& s = master.stats();
   EXPECT_EQ(s.syncs, 30u);
-  EXPECT_EQ(s.frames_sent - before.frames_sent, 30u * 13u);
+  // 13 frames a cycle and the master's heartbeat every 20 ms, at the first cycle due: 30
+  // cycles of 16.7 ms carry 24 or 25 of them.
+  const usize heartbeats = attempted_on(0x77F, from).size();
+  EXPECT_GE(heartbeats, 24u);
+  EXPECT_LE(heartbeats, 25u);
+  EXPECT_EQ(s.frames_sent - before.frames_sent, 30u * 13u + heartbeats);
   // 29 answered syncs drained (the 30th's answer is still queued), plus heartbeats: 6 per 50 ms.
   const u64 received = s.frames_received - before.frames_received;
   EXPECT_GE(received, 29u * 12u + 6u * 9u);
   EXPECT_LE(received, 29u * 12u + 6u * 11u);
-  // A cycle is 2995 bits at worst in 16.667 ms at 1 Mbit/s, heartbeats add 6 x 65 bits per
-  // 50 ms: 18.0 % .. 19.6 %.
+  // A cycle is 2995 bits at worst in 16.667 ms at 1 Mbit/s, the drives' heartbeats add 6 x 65
+  // bits per 50 ms and the master's 65 bits in most cycles: 18.0 % .. 20.0 %.
   EXPECT_GE(s.bus_load_per_mille, 179u);
-  EXPECT_LE(s.bus_load_per_mille, 196u);
+  EXPECT_LE(s.bus_load_per_mille, 200u);
   EXPECT_GE(s.max_bus_load_per_mille, s.bus_load_per_mille);
   // The TPDOs are drained by the read() one period after their SYNC.
   EXPECT_EQ(s.max_latency_us, period_us());

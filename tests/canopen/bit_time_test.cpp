@@ -124,25 +124,26 @@ TEST(BitTime, TheLingxtendCycleTakesTwoAndAHalfToThreeMillisecondsAtOneMegabit) 
 }
 
 TEST(BitTime, HeartbeatsAndLoad) {
-  // Six 1-byte heartbeats every 50 ms: 6 x 55 x 20 = 6600 bit/s nominal, 6 x 65 x 20 at worst.
-  EXPECT_EQ(lingxtend::heartbeat_bits_per_s(6, false), 6600u);
-  EXPECT_EQ(lingxtend::heartbeat_bits_per_s(6, true), 7800u);
-  // At the 5 ms period: (2995 / 5 ms + 7800 bit/s) / 1 Mbit/s = 60.68 %.
-  EXPECT_EQ(lingxtend::load_per_mille(6, 5000, 1000000, true), 607u);
-  EXPECT_EQ(lingxtend::load_per_mille(6, 5000, 1000000, false), 501u);  // 49.42 + 0.66 %
+  // Six 1-byte heartbeats every 50 ms and the master's every 20 ms: 6 x 55 x 20 + 55 x 50 =
+  // 9350 bit/s nominal, 6 x 65 x 20 + 65 x 50 = 11050 at worst.
+  EXPECT_EQ(lingxtend::heartbeat_bits_per_s(6, false), 9350u);
+  EXPECT_EQ(lingxtend::heartbeat_bits_per_s(6, true), 11050u);
+  // At the 5 ms period: (2995 / 5 ms + 11050 bit/s) / 1 Mbit/s = 61.0 %.
+  EXPECT_EQ(lingxtend::load_per_mille(6, 5000, 1000000, true), 611u);
+  EXPECT_EQ(lingxtend::load_per_mille(6, 5000, 1000000, false), 504u);  // 49.42 + 0.94 %
   EXPECT_EQ(lingxtend::load_per_mille(6, 0, 1000000, true), 0xFFFFFFFFu);
 }
 
 TEST(BitTime, FastestSyncPeriodUnderSeventyPercent) {
-  // 2995 / (0.7 x 1e6 - 7800) s = 4326.8 us.
+  // 2995 / (0.7 x 1e6 - 11050) s = 4347.2 us.
   const u32 t = lingxtend::min_sync_period_us(6, 1000000, 700);
-  EXPECT_EQ(t, 4327u);
+  EXPECT_EQ(t, 4348u);
   EXPECT_LE(lingxtend::load_per_mille(6, t, 1000000, true), 700u);
   EXPECT_GT(lingxtend::load_per_mille(6, t - 5, 1000000, true), 700u);
   EXPECT_GE(lingxtend::k_sync_period_us, t);
   EXPECT_LT(lingxtend::k_sync_period_us - t, 1000u);  // the next whole millisecond
   // Half the bit rate, twice the period (plus the heartbeats' larger share).
-  EXPECT_EQ(lingxtend::min_sync_period_us(6, 500000, 700), 8753u);  // 2995 / (350000 - 7800)
+  EXPECT_EQ(lingxtend::min_sync_period_us(6, 500000, 700), 8837u);  // 2995 / (350000 - 11050)
   // One drive alone fits 1 kHz at 1 Mbit/s: 55 + 490 bits.
   EXPECT_LE(lingxtend::min_sync_period_us(1, 1000000, 700), 1000u);
   // Heartbeats alone over the limit.

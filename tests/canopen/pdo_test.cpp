@@ -148,7 +148,8 @@ TEST(LingxtendSetup, TheWritesOfNodeThreeInOrder) {
       {0x1801, 1, 0x80000283u, 4}, {0x1801, 2, 1, 1}, {0x1A01, 0, 0, 1},
       {0x1A01, 1, 0x606C0020u, 4}, {0x1A01, 2, 0x60780010u, 4}, {0x1A01, 3, 0x10010008u, 4},
       {0x1A01, 0, 3, 1},           {0x1801, 1, 0x283, 4},
-      {0x1017, 0, 50, 2},          {0x605A, 0, 2, 2}, {0x6060, 0, 8, 1}};
+      {0x1017, 0, 50, 2},          {0x1016, 1, 0x007F0064u, 4}, {0x6007, 0, 1, 2},
+      {0x605A, 0, 2, 2},           {0x6060, 0, 8, 1}};
   ASSERT_EQ(sizeof expected / sizeof expected[0], lingxtend_bus::k_setup_writes);
   for (u8 i = 0; i < lingxtend_bus::k_setup_writes; ++i) {
     const lingxtend_bus::SdoWrite w = setup_write(3, i);

@@ -65,7 +65,7 @@ struct Step {
 };
 
 // The transfers of node `node`, in order.
-std::vector<Step> steps_of(u8 node, bool identity) {
+std::vector<Step> steps_of(u8 node, bool identity, u16 comm_loss_ms) {
   std::vector<Step> steps;
   if (identity) {
     steps.push_back(Step{true, canopen::od::k_device_type, 0, 0, 0});
@@ -73,7 +73,7 @@ std::vector<Step> steps_of(u8 node, bool identity) {
       steps.push_back(Step{true, canopen::od::k_identity, sub, 0, 0});
   }
   for (u8 i = 0; i < lx::k_setup_writes; ++i) {
-    const lx::SdoWrite w = lx::setup_write(node, i);
+    const lx::SdoWrite w = lx::setup_write(node, i, comm_loss_ms);
     steps.push_back(Step{false, w.index, w.subindex, w.value, w.size});
   }
   // Where the drive stands before the first SYNC: the first RPDO1 holds it there.
@@ -211,7 +211,8 @@ MasterResult ServoBusMaster::bring_up(Microseconds timeout) {
   // 2. The SDO transfers of every drive, in parallel.
   std::array<Channel, k_axes> channels;
   for (u8 axis = 0; axis < k_axes; ++axis) {
-    channels[axis].steps = steps_of(lx::node_id(axis), config_.read_identity);
+    channels[axis].steps =
+        steps_of(lx::node_id(axis), config_.read_identity, config_.comm_loss_ms);
     identity_[axis] = DriveIdentity{};
   }
   const auto fail = [&](u8 axis, Status s, std::string why) {

@@ -73,6 +73,7 @@ void ServoBusMaster::arm(u32 now_us) {
   for (Drive& d : drives_) d.heartbeat_us = now_us;
   last_sync_us_ = now_us;
   next_sync_us_ = now_us;
+  next_heartbeat_us_ = now_us;
   last_write_us_ = now_us;
   write_interval_us_ = 0;
   window_start_us_ = now_us;
@@ -128,7 +129,10 @@ BusReport ServoBusMaster::read(Feedback (&fb)[k_axes], u32 now_us) {
     const Drive& d = drives_[axis];
     Feedback& f = fb[axis];
     f.present = d.seen_tpdo1 && d.misses == 0 && !d.pdo_lost && !d.heartbeat_lost;
-    f.enabled = f.present && cia::decode_state(d.tpdo1.statusword) == cia::State::OperationEnabled;
+    // Enabled as asked: by a statusword that answers the request, not one from before it.
+    f.enabled = f.present &&
+                cia::decode_state(d.tpdo1.statusword) == cia::State::OperationEnabled &&
+                (!d.want_on || d.reached_enabled);
     f.fault = cia::has_fault(d.tpdo1.statusword) || d.tpdo2.error_register != 0;
     f.error_code = d.emcy_code;
     f.position = lx::from_counts<double>(axis, d.tpdo1.position_actual);
@@ -157,6 +161,9 @@ void ServoBusMaster::enable(bool on, u32 now_us) {
     d.want_on = on;
     d.reached_enabled = false;
     d.fault_syncs = 0;
+    // Its controlword goes out with the next SYNC, acts at the one after and shows in the TPDO
+    // answering that; one more for a TPDO that arrives late.
+    d.confirm_sync = stats_.syncs + 3;
   }
 }
 
@@ -259,6 +266,8 @@ void ServoBusMaster::account_misses() {
     if (d.misses < 255) ++d.misses;
     if (d.misses >= lx::k_pdo_misses && !d.pdo_lost) {
       d.pdo_lost = true;
+      d.want_on = false;  // when it answers again it stays off until the next enable(true)
+      d.reached_enabled = false;
       latch(Status::ServoTimeout, axis, 0, "no TPDO1 for %u sync periods (%.0f ms)",
             static_cast<unsigned>(d.misses), d.misses * period_ms);
     }
@@ -322,11 +331,23 @@ void ServoBusMaster::send_cycle(u32 now_us) {
     if (!send(f1) && refused++ == 0) first_refused_id = f1.id;
     if (!send(f2) && refused++ == 0) first_refused_id = f2.id;
   }
+  // The master's heartbeat, which the drives watch (MasterConfig::comm_loss_ms).
+  u32 frames = 2u * k_axes + 1u;
+  if (static_cast<i32>(now_us - next_heartbeat_us_) >= 0) {
+    const Frame hb =
+        canopen::nmt::heartbeat_frame(lx::k_master_node, canopen::nmt::State::Operational);
+    ++frames;
+    if (!send(hb) && refused++ == 0) first_refused_id = hb.id;
+    next_heartbeat_us_ += lx::k_master_heartbeat_ms * 1000u;
+    if (static_cast<i32>(now_us - next_heartbeat_us_) >= 0) {
+      next_heartbeat_us_ = now_us + lx::k_master_heartbeat_ms * 1000u;
+    }
+  }
   if (refused > 0) {
     latch(Status::BusOverload, k_axes, 0,
           "%s refused %u of %u frames of sync %llu (first 0x%03X): transmit queue full or bus "
           "off",
-          bus_.name().c_str(), static_cast<unsigned>(refused), 2u * k_axes + 1u,
+          bus_.name().c_str(), static_cast<unsigned>(refused), static_cast<unsigned>(frames),
           static_cast<unsigned long long>(stats_.syncs), static_cast<unsigned>(first_refused_id));
   }
 }

@@ -245,7 +245,7 @@ void ServoBusMaster::on_tpdo1(u8 axis, const pdo::Tpdo1& p, u32 now_us) {
   d.fault_active = fault;
 
   if (state == cia::State::OperationEnabled) {
-    if (d.want_on) d.reached_enabled = true;
+    if (d.want_on && stats_.syncs >= d.confirm_sync) d.reached_enabled = true;
   } else if (d.want_on && d.reached_enabled && !quick_stopped_) {
     // It dropped out on its own: never re-enabled behind the controller's back.
     d.want_on = false;
@@ -281,6 +281,8 @@ void ServoBusMaster::check_heartbeats(u32 now_us) {
     const u32 silent_us = now_us - d.heartbeat_us;
     if (d.heartbeat_lost || silent_us <= limit_us) continue;
     d.heartbeat_lost = true;
+    d.want_on = false;  // kept off when it returns, until the next enable(true)
+    d.reached_enabled = false;
     latch(Status::ServoTimeout, axis, 0, "no heartbeat for %.1f ms (limit %u periods of %u ms)",
           silent_us / 1000.0, static_cast<unsigned>(lx::k_heartbeat_misses),
           static_cast<unsigned>(lx::k_heartbeat_ms));

@@ -67,7 +67,10 @@ void Drive::boot(std::uint64_t now_us, bool reset_application) {
     for (std::uint8_t i = 0; i < s.config.entries; ++i) s.map[i] = s.config.map[i];
   }
   heartbeat_ms_ = bus::k_heartbeat_ms;
+  consumer_ = 0;
+  consumer_watching_ = false;
   if (reset_application) {
+    abort_option_ = co::cia402::k_abort_connection_fault;
     axis_model_.enable(false);
     state_ = State::SwitchOnDisabled;  // "not ready to switch on" passes at once
     controlword_ = 0;
@@ -120,6 +123,37 @@ void Drive::run_until(std::uint64_t now_us) {
       now_us_ > last_sync_us_ + timing_.sync_timeout_us) {
     inject_fault(co::emcy::k_heartbeat_error);
   }
+  check_consumer();
+}
+
+void Drive::check_consumer() {
+  const std::uint64_t time_us = static_cast<std::uint64_t>(consumer_ & 0xFFFFu) * 1000u;
+  if (time_us == 0 || !consumer_watching_ || now_us_ <= consumer_heard_us_ + time_us) return;
+  consumer_watching_ = false;  // one loss per silence
+  ++comm_losses_;
+  if (state_ != State::OperationEnabled) return;
+  switch (abort_option_) {
+    case 1:
+      inject_fault(co::emcy::k_heartbeat_error);
+      return;
+    case 2:
+      apply_controlword(co::cia402::controlword(co::cia402::Command::DisableVoltage), now_us_);
+      return;
+    case 3:
+      apply_controlword(co::cia402::controlword(co::cia402::Command::QuickStop), now_us_);
+      return;
+    default:
+      return;
+  }
+}
+
+void Drive::on_heartbeat(const Frame& f, std::uint64_t now_us) {
+  std::uint8_t node = 0;
+  co::nmt::State st{};
+  if (co::nmt::decode_heartbeat(f, node, st) != Status::Ok) return;
+  if ((consumer_ & 0xFFFFu) == 0 || node != ((consumer_ >> 16) & 0x7Fu)) return;
+  consumer_watching_ = true;
+  consumer_heard_us_ = now_us;
 }
 
 // Follows the axis: the end of a quick stop or of a fault reaction, a fault it detected.
@@ -157,6 +191,7 @@ void Drive::receive(const Frame& f, std::uint64_t now_us) {
   if (s == co::Service::Nmt) return on_nmt(f, now_us);
   if (nmt_ == co::nmt::State::Stopped) return;
   if (s == co::Service::Sync && co::nmt::is_sync(f)) return on_sync(now_us);
+  if (s == co::Service::Heartbeat) return on_heartbeat(f, now_us);
   if (co::node_of(f.id) != node()) return;
   if (s == co::Service::SdoRequest) return on_sdo(f, now_us);
   if (s == co::Service::Rpdo1 || s == co::Service::Rpdo2) return on_rpdo(f, now_us);

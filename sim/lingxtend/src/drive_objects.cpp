@@ -73,6 +73,12 @@ std::uint32_t Drive::read_object(std::uint16_t index, std::uint8_t sub, std::uin
       return one(error_register_, 1);
     case co::od::k_heartbeat_producer:
       return one(heartbeat_ms_, 2);
+    case co::od::k_heartbeat_consumer:
+      if (sub == 0) return value = 1, size = 1, 0;
+      if (sub == 1) return value = consumer_, size = 4, 0;
+      return abort_code(Abort::NoSubindex);
+    case co::od::k_abort_connection:
+      return one(static_cast<std::uint16_t>(abort_option_), 2);
     case co::od::k_identity:
       if (sub == 0) return value = 4, size = 1, 0;
       if (sub == 1) return value = k_vendor_id, size = 4, 0;
@@ -151,6 +157,15 @@ std::uint32_t Drive::write_object(std::uint16_t index, std::uint8_t sub, std::ui
     case co::od::k_identity:
       if (sub > 4) return abort_code(Abort::NoSubindex);
       return abort_code(Abort::ReadOnly);
+    case co::od::k_heartbeat_consumer:
+      if (sub == 0) return abort_code(Abort::ReadOnly);
+      if (sub != 1) return abort_code(Abort::NoSubindex);
+      if (size > 4) return abort_code(Abort::TooLong);
+      if (size < 4) return abort_code(Abort::TooShort);
+      consumer_ = value & 0x7FFFFFu;  // CiA 301: bits 23..16 the node, 15..0 the time
+      consumer_watching_ = false;
+      return 0;
+    case co::od::k_abort_connection:
     case co::od::k_heartbeat_producer:
     case co::od::k_controlword:
     case co::od::k_quick_stop_option:
@@ -175,6 +190,12 @@ std::uint32_t Drive::write_object(std::uint16_t index, std::uint8_t sub, std::ui
     case co::od::k_heartbeat_producer:
       heartbeat_ms_ = static_cast<std::uint16_t>(value);
       next_heartbeat_us_ = now_us + static_cast<std::uint64_t>(heartbeat_ms_) * 1000u;
+      return 0;
+    case co::od::k_abort_connection:
+      if (static_cast<std::int16_t>(value) < 0 || static_cast<std::int16_t>(value) > 3) {
+        return abort_code(Abort::InvalidValue);
+      }
+      abort_option_ = static_cast<std::int16_t>(value);
       return 0;
     case co::od::k_controlword:
       apply_controlword(static_cast<std::uint16_t>(value), now_us);

@@ -11,7 +11,7 @@
 // One LingXtend cycle (lingxtend_bus.hpp) is six RPDO1 (7 bytes), six RPDO2 (6), one SYNC (0),
 // six TPDO1 (7) and six TPDO2 (7): 2471 bits nominal, 2995 at worst, i.e. 2.47 .. 3.00 ms at
 // 1 Mbit/s. Six drives cannot be exchanged at 1 kHz on one 1 Mbit/s bus; the fastest sync
-// period that keeps the worst case, heartbeats included, under 70 % load is 4.33 ms, so the
+// period that keeps the worst case, heartbeats included, under 70 % load is 4.35 ms, so the
 // bus runs at a 5 ms sync period (200 Hz) while the controller may loop faster
 // (docs/servo_bus.md).
 //
@@ -78,13 +78,17 @@ constexpr u32 cycle_bits(u8 drives, bool worst) {
          (worst ? worst_frame_bits(0) : frame_bits(0));
 }
 
-// Bit times per second the heartbeats of `drives` drives take (one 1-byte frame every
-// lingxtend_bus::k_heartbeat_ms each), nominal or at worst, rounded up.
+// Bit times per second the heartbeats of `drives` drives (one 1-byte frame every
+// lingxtend_bus::k_heartbeat_ms each) and the master's (every k_master_heartbeat_ms) take,
+// nominal or at worst, rounded up.
 constexpr u32 heartbeat_bits_per_s(u8 drives, bool worst) {
   return static_cast<u32>((static_cast<u32>(drives) * (worst ? worst_frame_bits(1) : frame_bits(1)) *
                                1000u +
                            lingxtend_bus::k_heartbeat_ms - 1u) /
-                          lingxtend_bus::k_heartbeat_ms);
+                          lingxtend_bus::k_heartbeat_ms) +
+         static_cast<u32>(((worst ? worst_frame_bits(1) : frame_bits(1)) * 1000u +
+                           lingxtend_bus::k_master_heartbeat_ms - 1u) /
+                          lingxtend_bus::k_master_heartbeat_ms);
 }
 
 // Bus load in per mille of a cycle of `drives` drives every `period_us` at `bitrate` bit/s,

@@ -162,6 +162,11 @@ constexpr bool is_cyclic_mode(i8 m) { return m == 8 || m == 9 || m == 10; }
 // to Switch on disabled (outputs off, brake closed).
 constexpr i16 k_quick_stop_option = 2;
 
+// Abort connection option code 0x6007 written at bring-up: what a drive does when it loses the
+// master (its consumer heartbeat times out). 1 = the fault signal: its fault reaction (the
+// quick stop ramp, then the brake) and Fault, with EMCY 0x8130, until a fault reset.
+constexpr i16 k_abort_connection_fault = 1;
+
 }  // namespace cia402
 }  // namespace canopen
 }  // namespace tendril

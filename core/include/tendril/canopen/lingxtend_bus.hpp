@@ -77,6 +77,13 @@ constexpr u8 k_heartbeat_misses = 3;
 // Consecutive SYNC cycles without a drive's TPDO1 before the master declares it lost.
 constexpr u8 k_pdo_misses = 3;
 
+// The master's own heartbeat (node k_master_node, every k_master_heartbeat_ms at the first
+// sync cycle due), which every drive consumes (0x1016): silent for the consumer time, e.g.
+// during a frame storm or with the PC stalled, a drive acts on its own (0x6007) and stops.
+constexpr u8 k_master_node = 0x7F;
+constexpr u16 k_master_heartbeat_ms = 20;
+constexpr u16 k_comm_loss_ms = 100;  // the drives' consumer time, unless configured otherwise
+
 }  // namespace lingxtend_bus
 }  // namespace canopen
 }  // namespace tendril

@@ -1,6 +1,7 @@
 // The object writes that configure one LingXtend drive at bring-up, in order: the four PDOs of
 // lingxtend_bus.hpp (each disabled, its transmission type set, its mapping cleared, written and
-// counted, then enabled, as CiA 301 requires), the heartbeat producer time, the quick stop
+// counted, then enabled, as CiA 301 requires), the heartbeat producer time, the consumer
+// heartbeat of the master (time `comm_loss_ms`) with the reaction to its loss, the quick stop
 // option code and the mode of operation. The master sends them as expedited SDO downloads; a
 // simulated drive accepts exactly these (and may check them against pdo::config()).
 #pragma once
@@ -27,12 +28,12 @@ struct SdoWrite {
 // COB-ID enabled.
 constexpr u8 pdo_setup_writes(const pdo::Config& c) { return static_cast<u8>(5 + c.entries); }
 
-// Writes per drive: the four PDOs (8 + 7 + 8 + 8) and three objects.
-constexpr u8 k_setup_writes = 34;
+// Writes per drive: the four PDOs (8 + 7 + 8 + 8) and five objects.
+constexpr u8 k_setup_writes = 36;
 
 // Write number `step` (0 .. k_setup_writes-1) of the bring-up of node `node`. A step past the
 // end gives the last write again.
-inline SdoWrite setup_write(u8 node, u8 step) {
+inline SdoWrite setup_write(u8 node, u8 step, u16 comm_loss_ms = k_comm_loss_ms) {
   for (u8 w = 0; w < pdo::k_pdo_count; ++w) {
     const pdo::Config c = pdo::config(static_cast<pdo::Which>(w));
     const u8 n = pdo_setup_writes(c);
@@ -51,6 +52,14 @@ inline SdoWrite setup_write(u8 node, u8 step) {
   }
   if (step == 0) return SdoWrite{od::k_heartbeat_producer, 0, k_heartbeat_ms, 2};
   if (step == 1) {
+    return SdoWrite{od::k_heartbeat_consumer, 1,
+                    static_cast<u32>(k_master_node) << 16 | comm_loss_ms, 4};
+  }
+  if (step == 2) {
+    return SdoWrite{od::k_abort_connection, 0,
+                    static_cast<u16>(cia402::k_abort_connection_fault), 2};
+  }
+  if (step == 3) {
     return SdoWrite{od::k_quick_stop_option, 0,
                     static_cast<u16>(cia402::k_quick_stop_option), 2};
   }

@@ -11,6 +11,7 @@ namespace od {
 // CiA 301 communication profile.
 constexpr u16 k_device_type = 0x1000;        // u32
 constexpr u16 k_error_register = 0x1001;     // u8
+constexpr u16 k_heartbeat_consumer = 0x1016; // array of u32: node << 16 | time (ms); 0 = off
 constexpr u16 k_heartbeat_producer = 0x1017; // u16, ms; 0 = off
 constexpr u16 k_identity = 0x1018;           // record: 1 vendor, 2 product, 3 revision, 4 serial
 constexpr u16 k_rpdo_comm = 0x1400;          // + PDO number - 1
@@ -19,6 +20,7 @@ constexpr u16 k_tpdo_comm = 0x1800;
 constexpr u16 k_tpdo_map = 0x1A00;
 
 // CiA 402 drive profile.
+constexpr u16 k_abort_connection = 0x6007;      // i16, reaction to a communication loss
 constexpr u16 k_error_code = 0x603F;            // u16, last error (as in EMCY)
 constexpr u16 k_controlword = 0x6040;           // u16
 constexpr u16 k_statusword = 0x6041;            // u16
@@ -41,6 +43,7 @@ constexpr u16 k_supported_modes = 0x6502;       // u32
 constexpr const char* object_name(u16 index) {
   return index == 0x1000   ? "device type"
          : index == 0x1001 ? "error register"
+         : index == 0x1016 ? "consumer heartbeat time"
          : index == 0x1017 ? "heartbeat producer time"
          : index == 0x1018 ? "identity"
          : index == 0x1400 ? "RPDO1 communication"
@@ -51,6 +54,7 @@ constexpr const char* object_name(u16 index) {
          : index == 0x1801 ? "TPDO2 communication"
          : index == 0x1A00 ? "TPDO1 mapping"
          : index == 0x1A01 ? "TPDO2 mapping"
+         : index == 0x6007 ? "abort connection option code"
          : index == 0x603F ? "error code"
          : index == 0x6040 ? "controlword"
          : index == 0x6041 ? "statusword"

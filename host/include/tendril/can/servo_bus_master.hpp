@@ -24,6 +24,7 @@
 #include <string>
 
 #include "tendril/can/bus.hpp"
+#include "tendril/canopen/lingxtend_bus.hpp"
 #include "tendril/canopen/pdo.hpp"
 #include "tendril/controller/servo_hal.hpp"
 #include "tendril/port/types.hpp"
@@ -44,6 +45,10 @@ struct MasterConfig {
   Microseconds poll_slice{1000};
   // Watch each drive's heartbeat (off only for drives that have none).
   bool monitor_heartbeat = true;
+  // The drives' consumer time of the master's heartbeat (ms; written to 0x1016 at bring-up):
+  // a drive that hears no heartbeat for this long (a frame storm, the PC stalled, the cable
+  // off) faults on its own and stops (0x6007). 0 leaves the drives without the watch.
+  u16 comm_loss_ms = canopen::lingxtend_bus::k_comm_loss_ms;
 };
 
 // The outcome of configuring or bringing up: Ok, or a status with a sentence for the user.
@@ -153,6 +158,9 @@ class ServoBusMaster {
     // Enable sequence.
     bool want_on = false;
     bool reached_enabled = false;  // got to operation enabled since enable(true)
+    // The first sync whose TPDO can show what the last enable() asked for (a statusword from
+    // before, e.g. still "enabled" just after a quick stop, proves nothing).
+    std::uint64_t confirm_sync = 0;
     u8 fault_syncs = 0;            // syncs sent in Fault toward a fault reset
     u16 last_controlword = 0;
     // This cycle's setpoint, drive units.
@@ -198,6 +206,7 @@ class ServoBusMaster {
   u32 last_quick_stop_us_ = 0;       // when quick_stop() last sent its frames
   bool started_ = false;             // NMT start sent (heartbeat states are checked)
   u32 last_sync_us_ = 0;             // when the last SYNC went out
+  u32 next_heartbeat_us_ = 0;        // when the master's own heartbeat is next due
   u32 next_sync_us_ = 0;             // when the next one is due
   u32 last_write_us_ = 0;            // the previous write()
   u32 write_interval_us_ = 0;        // the time between the last two (it sets the early margin)

@@ -18,10 +18,16 @@
 //              clears it; fault reaction = the quick-stop ramp, then the brake
 //   SYNC watch in operation enabled, no SYNC for sync_timeout_us (100 ms) is a fault 0x8130:
 //              a drive whose master stopped cycling stops its axis
+//   consumer   0x1016:1 = node << 16 | time (ms): once that node's first heartbeat arrived, none
+//              for the time is a communication loss; in operation enabled the drive reacts as
+//              0x6007 says (1 the fault signal, EMCY 0x8130; 2 disable voltage; 3 quick stop;
+//              0 nothing). Watching again from the node's next heartbeat
 //
-// Objects: 0x1000 device type, 0x1001 error register, 0x1017 heartbeat time, 0x1018 identity,
+// Objects: 0x1000 device type, 0x1001 error register, 0x1016 consumer heartbeat time, 0x1017
+// heartbeat time, 0x1018 identity,
 // 0x1400/1401/1800/1801 PDO communication, 0x1600/1601/1A00/1A01 PDO mapping (only the layout
-// of lingxtend_bus.hpp is mappable), 0x603F error code, 0x6040 controlword, 0x6041 statusword,
+// of lingxtend_bus.hpp is mappable), 0x6007 abort connection option, 0x603F error code, 0x6040
+// controlword, 0x6041 statusword,
 // 0x605A quick stop option (2 only), 0x6060 / 0x6061 modes, 0x6064 / 0x606C / 0x6077 / 0x6078
 // actual values, 0x6071 / 0x607A / 0x60FF targets, 0x6075 / 0x6076 rated current and torque,
 // 0x6502 supported modes.
@@ -85,6 +91,8 @@ class Drive {
   std::uint8_t error_register() const { return error_register_; }
   // EMCY messages sent so far (each with its code), RPDOs refused for their length.
   std::uint32_t emcy_count() const { return emcy_count_; }
+  // Communication losses the consumer heartbeat detected.
+  std::uint32_t comm_losses() const { return comm_losses_; }
   std::uint32_t bad_pdo_count() const { return bad_pdo_count_; }
   ServoAxis& servo() { return axis_model_; }
   const ServoAxis& servo() const { return axis_model_; }
@@ -103,6 +111,8 @@ class Drive {
   void on_nmt(const Frame& f, std::uint64_t now_us);
   void on_sdo(const Frame& f, std::uint64_t now_us);
   void on_sync(std::uint64_t now_us);
+  void on_heartbeat(const Frame& f, std::uint64_t now_us);
+  void check_consumer();
   void on_rpdo(const Frame& f, std::uint64_t now_us);
   // SDO object access: 0 or an abort code.
   std::uint32_t read_object(std::uint16_t index, std::uint8_t sub, std::uint32_t& value,
@@ -128,6 +138,12 @@ class Drive {
   canopen::nmt::State nmt_ = canopen::nmt::State::BootUp;
   std::uint16_t heartbeat_ms_ = 0;
   std::uint64_t next_heartbeat_us_ = 0;
+  // Consumer heartbeat (0x1016:1) and the reaction to its loss (0x6007).
+  std::uint32_t consumer_ = 0;  // node << 16 | time (ms); time 0 = off
+  std::int16_t abort_option_ = 1;
+  bool consumer_watching_ = false;  // the node's first heartbeat arrived
+  std::uint64_t consumer_heard_us_ = 0;
+  std::uint32_t comm_losses_ = 0;
   // CiA 402.
   canopen::cia402::State state_ = canopen::cia402::State::NotReadyToSwitchOn;
   std::uint16_t controlword_ = 0;
