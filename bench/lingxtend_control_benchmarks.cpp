@@ -77,7 +77,7 @@ struct ControllerRig {
     c.begin(now);
     send("calibrate");
     send("move 300 200 400");
-    while (c.status().state != protocol::State::Idle) cycle();
+    for (int k = 0; k < 100000 && c.status().state != protocol::State::Idle; ++k) cycle();
   }
   void send(const char* line) {
     for (const char* p = line; *p != '\0'; ++p) session.receive(static_cast<u8>(*p), now);
@@ -85,6 +85,7 @@ struct ControllerRig {
   }
   void cycle() {
     now += c.loop_period_us();
+    c.link_activity(now);  // the bench is the host, always there
     c.step(now);
   }
 };

@@ -23,6 +23,8 @@
 #include "tendril/link/link_error.hpp"
 #include "tendril/link/pty.hpp"
 #include "tendril/link/signal_stop.hpp"
+#include "tendril/protocol/lingxtend_format.hpp"
+#include "tendril/protocol/text.hpp"
 #include "tendril/sim/virtual_lingxtend.hpp"
 
 namespace tendril::sim_app {
@@ -181,10 +183,20 @@ class LingxtendSimDevice : public link::Device {
             .count();
     return t0_us_ + static_cast<u64>(wall_us);
   }
+  // The alarm as the controller announces it, and the master's sentence when the bus raised it.
   void report() {
     const bool alarm = arm_.controller().state() == protocol::State::Alarm;
     if (alarm && !alarm_ && !quiet_) {
-      std::cerr << "tendril-sim: alarm: " << arm_.master().last_fault_message() << std::endl;
+      const auto& f = arm_.controller().fault();
+      protocol::LineBuffer<> line;
+      protocol::lx::format_event(line, protocol::Event<double>{protocol::EventKind::AlarmRaised,
+                                                               f.status, f.detail},
+                                 "lingxtend", "");
+      const std::string text(line.data(), line.size());
+      std::cerr << "tendril-sim: " << text.substr(text.find("alarm"));
+      const std::string bus = arm_.master().last_fault_message();
+      if (status_code(f.status) >= 600 && !bus.empty()) std::cerr << " (" << bus << ")";
+      std::cerr << std::endl;
     }
     alarm_ = alarm;
   }

@@ -10,8 +10,9 @@
 //   Position mode (the joints):   x' = v_ff + (x_cmd - x) / tau_position
 // A drive reads its own frame: position = input + the offset it was built with (what
 // `calibrate` must learn). quick_stop() brings every drive to rest and holds it until
-// enable(true). Faults are injected per call of read(): a BusReport once, a fault bit that
-// stays until cleared, a non-finite value, a drive that does not move.
+// enable(true), which also resets the drives' faults. Faults are injected per call of read():
+// a BusReport once, a fault bit (that a reset clears unless its cause persists), a non-finite
+// value, a drive that does not move.
 #pragma once
 
 #include <cmath>
@@ -48,7 +49,8 @@ struct FakeServos {
 
   // Injected faults.
   BusReport next_report{Status::Ok, k_servo_axes, 0};  // returned once by the next read()
-  bool fault_bit[k_servo_axes] = {};                   // stays until cleared by the test
+  bool fault_bit[k_servo_axes] = {};  // cleared by enable(true) (a fault reset) ...
+  bool fault_cause[k_servo_axes] = {};  // ... unless its cause persists
   u16 fault_code[k_servo_axes] = {};
   bool nan_position[k_servo_axes] = {};
   bool stuck[k_servo_axes] = {};   // the drive does not move, whatever it is told
@@ -116,6 +118,9 @@ struct FakeServos {
     ++enables;
     enabled = on;
     if (on) stopped = false;
+    for (u8 i = 0; i < k_servo_axes && on; ++i) {
+      if (!fault_cause[i]) fault_bit[i] = false;
+    }
   }
   void write(const ServoCommand<T> (&cmd)[k_servo_axes], u32 now_us) {
     advance_to(now_us);

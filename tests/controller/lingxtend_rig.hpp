@@ -57,14 +57,25 @@ struct LxRig {
     return std::vector<std::string>(sink.lines.begin() + static_cast<long>(before),
                                     sink.lines.end());
   }
-  // The final reply to `line`.
+  // The final reply to `line`; a deferred one (`clear` waits for the drives) after the cycles
+  // it takes, at most 5 s.
   std::string reply(const std::string& line) {
-    const std::vector<std::string> v = send(line);
-    return v.empty() ? std::string() : v.back();
+    const std::size_t before = sink.lines.size();
+    send(line);
+    for (u32 k = 0; session.reply_pending() && k < 5000000u / c.loop_period_us(); ++k) cycle();
+    for (std::size_t i = sink.lines.size(); i > before; --i) {
+      const std::string& l = sink.lines[i - 1];
+      if (l == "ok" || l.rfind("error ", 0) == 0) return l;
+    }
+    return std::string();
   }
+
+  // The test is the host: alive every cycle unless it plays a host that fell silent.
+  bool host_silent = false;
 
   void cycle() {
     now += c.loop_period_us();
+    if (!host_silent) c.link_activity(now);
     c.step(now);
     session.tick(now);
     ++steps;

@@ -196,6 +196,11 @@ TYPED_TEST(LxState, EveryBusFaultQuickStopsAndNamesTheServo) {
       r.run(0.05);
       EXPECT_GE(r.hal.quick_stops, qs + 1 + static_cast<int>(0.05 * 1000) - 1);
       EXPECT_EQ(r.reply("joints 300 900 30 60 10 20").rfind("error 500 alarm_latched", 0), 0u);
+      if (s == Status::BusOverload || s == Status::MalformedFrame) {
+        // The bus reported it within 200 ms: it may still be going on.
+        EXPECT_EQ(r.reply("clear").rfind("error " + std::to_string(status_code(s)), 0), 0u);
+        r.run(0.2);
+      }
       // The fault is gone: clear brings the arm to Idle where the quick stop left it.
       EXPECT_EQ(r.reply("clear"), "ok");
       EXPECT_EQ(r.c.state(), State::Idle);
@@ -205,25 +210,127 @@ TYPED_TEST(LxState, EveryBusFaultQuickStopsAndNamesTheServo) {
   }
 }
 
-TYPED_TEST(LxState, ClearIsRefusedWhileADriveStillReportsAFault) {
+// `clear` resets the drives' faults and answers once they are enabled; a fault whose cause
+// persists through the reset refuses it, naming the drive and its code.
+TYPED_TEST(LxState, ClearResetsADriveFaultOrIsRefusedWhileItsCausePersists) {
   using T = TypeParam;
   LxRig<T> r;
   r.reply("calibrate");
   r.hal.fault_bit[4] = true;
+  r.hal.fault_cause[4] = true;
   r.hal.fault_code[4] = 0x7500;
   r.cycle();
   EXPECT_EQ(r.c.state(), State::Alarm);
   EXPECT_TRUE(
       r.has_line("event alarm 601 servo_fault: theta3 servo reports a fault, error code "
                  "0x7500"));
+  const int enables = r.hal.enables;
   EXPECT_EQ(r.reply("clear"),
             "error 601 servo_fault: clear refused: theta3 servo reports a fault, error code "
             "0x7500");
+  EXPECT_EQ(r.hal.enables, enables + 1) << "a fault reset was tried";
   EXPECT_EQ(r.c.state(), State::Alarm);
-  r.hal.fault_bit[4] = false;
-  r.cycle();
+  EXPECT_TRUE(r.hal.stopped) << "quick-stopped again";
+  // The cause gone, the reset clears the fault: idle and ready at once.
+  r.hal.fault_cause[4] = false;
   EXPECT_EQ(r.reply("clear"), "ok");
   EXPECT_EQ(r.c.state(), State::Idle);
+  EXPECT_FALSE(r.hal.fault_bit[4]);
+  EXPECT_EQ(r.reply("joints 300 900 30 60 10 20"), "ok");
+}
+
+// A drive that does not answer refuses `clear` at once, naming it; nothing is enabled.
+TYPED_TEST(LxState, ClearIsRefusedWhileADriveIsSilent) {
+  using T = TypeParam;
+  LxRig<T> r;
+  r.reply("calibrate");
+  r.hal.next_report = BusReport{Status::ServoTimeout, 0, 0};
+  r.hal.absent[0] = true;
+  r.cycle();
+  ASSERT_EQ(r.c.state(), State::Alarm);
+  const int enables = r.hal.enables;
+  EXPECT_EQ(r.reply("clear").rfind("error 600 servo_timeout: clear refused: slider 1", 0), 0u)
+      << r.reply("clear");
+  EXPECT_EQ(r.hal.enables, enables);
+  EXPECT_EQ(r.c.state(), State::Alarm);
+  r.hal.absent[0] = false;
+  r.run(0.05);
+  EXPECT_EQ(r.c.state(), State::Alarm) << "a drive's return clears nothing by itself";
+  EXPECT_EQ(r.hal.enables, enables);
+  EXPECT_EQ(r.reply("clear"), "ok");
+  EXPECT_EQ(r.c.state(), State::Idle);
+}
+
+// Lines that arrive while `clear` waits are answered in order after it; an `estop` among them
+// acts at once and fails the clear.
+TYPED_TEST(LxState, LinesDuringADeferredClearWaitTheirTurnAndAnEstopActsAtOnce) {
+  using T = TypeParam;
+  LxRig<T> r;
+  r.reply("calibrate");
+  r.reply("estop");
+  r.cycle();  // its event goes out
+  ASSERT_EQ(r.c.state(), State::Alarm);
+  std::vector<std::string> got = r.send("clear");
+  EXPECT_TRUE(got.empty());
+  ASSERT_TRUE(r.c.clearing());
+  got = r.send("status");
+  EXPECT_TRUE(got.empty()) << "held";
+  const std::size_t before = r.sink.lines.size();
+  r.cycle();
+  // clear's ok, then the held status's line and ok.
+  ASSERT_EQ(r.sink.lines.size(), before + 3);
+  EXPECT_EQ(r.sink.lines[before], "ok");
+  EXPECT_EQ(r.sink.lines[before + 1].rfind("status state=idle", 0), 0u) << r.sink.lines[before + 1];
+  EXPECT_EQ(r.sink.lines[before + 2], "ok");
+  // Again, with an estop arriving while the clear waits.
+  r.reply("estop");
+  r.cycle();
+  r.send("clear");
+  ASSERT_TRUE(r.c.clearing());
+  const int stops = r.hal.quick_stops;
+  r.send("estop");
+  EXPECT_GT(r.hal.quick_stops, stops) << "the estop acted before its turn";
+  EXPECT_FALSE(r.c.clearing());
+  const std::size_t at = r.sink.lines.size();
+  r.cycle();
+  std::vector<std::string> out;  // the replies, without the alarm's event
+  for (std::size_t i = at; i < r.sink.lines.size(); ++i)
+    if (r.sink.lines[i].rfind("event", 0) != 0) out.push_back(r.sink.lines[i]);
+  ASSERT_EQ(out.size(), 2u);
+  EXPECT_EQ(out[0].rfind("error 501 emergency_stop", 0), 0u) << out[0];
+  EXPECT_EQ(out[1], "ok");  // the estop's own reply, in its turn
+  EXPECT_EQ(r.c.state(), State::Alarm);
+  EXPECT_EQ(r.c.fault().status, Status::EmergencyStop);
+}
+
+// A host that falls silent while the arm moves: after link_timeout_ms a controlled stop along
+// the path, then alarm 515; 0 turns the deadman off.
+TYPED_TEST(LxState, ASilentHostGetsAControlledStopThenAlarm515) {
+  using T = TypeParam;
+  LxRig<T> r;
+  r.reply("calibrate");
+  ASSERT_EQ(r.reply("set speed_pct 5"), "ok");
+  ASSERT_EQ(r.reply("joints 500 1000 0 90 0 0"), "ok");
+  r.host_silent = true;
+  r.run(0.9);
+  EXPECT_EQ(r.c.state(), State::Moving) << "within the timeout";
+  const T cruise = std::fabs(r.hal.velocity[1]);
+  EXPECT_GT(cruise, T(0.03));
+  for (int k = 0; k < 3000 && r.c.state() != State::Alarm; ++k) r.cycle();
+  // Braked along the path first: at rest, or nearly, when the alarm is raised.
+  EXPECT_LT(std::fabs(r.hal.velocity[1]), cruise / 10);
+  EXPECT_EQ(r.c.state(), State::Alarm);
+  EXPECT_EQ(r.c.fault().status, Status::LinkTimeout);
+  EXPECT_TRUE(r.has_line("event alarm 515 link_timeout"));
+  EXPECT_LT(r.c.measured()[1], T(0.99)) << "stopped short of its target";
+  // Off: the same silence runs the motion to its end.
+  LxRig<T> q;
+  q.reply("calibrate");
+  ASSERT_EQ(q.reply("set link_timeout_ms 0"), "ok");
+  ASSERT_EQ(q.reply("joints 300 800 0 90 0 0"), "ok");
+  q.host_silent = true;
+  EXPECT_TRUE(q.run_until_idle(20));
+  EXPECT_EQ(q.c.state(), State::Idle);
 }
 
 // A fault of the bus as a whole (no drive named: a foreign node's storm, a line from the

@@ -98,6 +98,7 @@ const NameUnit k_lingxtend[] = {
     {"seg3_kd", ""},
     {"servo_delay_ms", "ms"},
     {"slider_lag_ms", "ms"},
+    {"link_timeout_ms", "ms"},
 };
 
 // A string in program memory, read as the printers read it.

@@ -10,3 +10,7 @@ tendril_add_test(lingxtend_experiments_test
 tendril_add_test(lingxtend_arm_tracking_test
   SOURCES lingxtend_tracking_test.cpp
   LIBS tendril::sim_lingxtend_arm tendril::lingxtend_experiments)
+# Its fault paths through the protocol, the truth from the simulated drives.
+tendril_add_test(lingxtend_safety_test
+  SOURCES lingxtend_safety_test.cpp
+  LIBS tendril::sim_lingxtend_arm)

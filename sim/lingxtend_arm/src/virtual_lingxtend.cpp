@@ -66,6 +66,9 @@ VirtualLingxtend::VirtualLingxtend(VirtualLingxtendOptions options) : options_(s
   mc.sync_period = can::Microseconds{options_.sync_period_us != 0 ? options_.sync_period_us
                                      : pty                        ? 16667u
                                                                   : 5000u};
+  mc.comm_loss_ms = options_.drive_comm_loss_ms != 0 ? options_.drive_comm_loss_ms
+                    : pty                             ? 300
+                                                      : canopen::lingxtend_bus::k_comm_loss_ms;
   master_ = std::make_unique<can::ServoBusMaster>(*can_bus_, mc);
   const can::MasterResult up = master_->bring_up(options_.bring_up_timeout);
   if (!up.ok()) {
@@ -155,6 +158,7 @@ VirtualLingxtend::~VirtualLingxtend() {
 
 void VirtualLingxtend::feed(const char* bytes, std::size_t n, u64 now_us) {
   advance_to(now_us);
+  controller_->link_activity(wrap_us(now_us_));
   session_->receive(reinterpret_cast<const u8*>(bytes), n, wrap_us(now_us_));
 }
 
@@ -206,6 +210,7 @@ void VirtualLingxtend::cycle() {
     feed_base(t);
     next_base_us_ = now_us_ + std::max<u32>(1, options_.base_update_us);
   }
+  if (host_here_) controller_->link_activity(t);
   controller_->step(t);
   session_->tick(t);
   if (on_cycle_) {
@@ -237,7 +242,10 @@ void VirtualLingxtend::advance_to(u64 now_us) {
 
 void VirtualLingxtend::run_for(double dt_s) {
   if (!(dt_s >= 0)) throw std::invalid_argument("virtual LingXtend: run_for needs dt_s >= 0");
+  const bool was = host_here_;
+  host_here_ = true;
   advance_to(now_us_ + static_cast<u64>(dt_s * 1e6 + 0.5));
+  host_here_ = was;
 }
 
 void VirtualLingxtend::with_bus(const std::function<void(lingxtend::SimulatedBus&)>& f) {

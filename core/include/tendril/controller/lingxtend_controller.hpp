@@ -25,9 +25,14 @@
 //   any fault, estop -----> Alarm (quick stop every cycle, latched) --clear--> Idle/Uncalibrated
 //
 // The first fault is latched (an emergency stop stays the reason once latched), the drives are
-// sent quick_stop() at once and on every cycle until `clear`, which is refused while a drive
-// still reports a fault. Device interface for protocol::Session: the same members as
-// WormController's, with the LingXtend grammar's request and status (lingxtend_grammar.hpp).
+// sent quick_stop() at once and on every cycle until `clear`. `clear` is refused while the
+// cause is still there (a drive silent, the bus faulty); otherwise it resets the drives'
+// faults, enables them and answers once every drive is in operation enabled (a deferred
+// reply, session.hpp), or refuses naming the drive that did not get there. Measurements flow in
+// every state. A host silent for link_timeout_ms while the arm moves gets a controlled stop and
+// alarm 515. Device interface for protocol::Session: the same members as WormController's, with
+// the LingXtend grammar's request and status (lingxtend_grammar.hpp), and the deferred reply's
+// take_deferred() and poll_reply().
 #pragma once
 
 #include "tendril/arms/lingxtend.hpp"
@@ -43,6 +48,7 @@
 #include "tendril/controller/lingxtend_monitors.hpp"
 #include "tendril/controller/lingxtend_motion.hpp"
 #include "tendril/controller/lingxtend_params.hpp"
+#include "tendril/controller/link_watchdog.hpp"
 #include "tendril/controller/ring.hpp"
 #include "tendril/controller/servo_hal.hpp"
 #include "tendril/motion/otg.hpp"
@@ -58,6 +64,12 @@ namespace controller {
 constexpr usize k_lx_event_capacity = 4;
 // The controlled-stop and feed-hold ramp ends when the speed scale is below this.
 constexpr float k_lx_stopped_scale = 1e-4f;
+// The longest `clear` waits for every drive to reach operation enabled (us): the fault resets
+// and the enable sequence take some ten sync periods (170 ms at the paper's 60 Hz).
+constexpr u32 k_lx_clear_timeout_us = 2000000u;
+// `clear` is refused while the bus reported a storm or frames that do not parse this recently
+// (us): such reports come once per sync period while the cause lasts.
+constexpr u32 k_lx_bus_quiet_us = 200000u;
 // The reference pose `calibrate` without arguments assumes: slider 1 at 200 mm, slider 2 at
 // 700 mm (C 416 mm above the rail), theta2 90 deg (link d3 square to d2), the tool level.
 template <typename T>
@@ -101,6 +113,7 @@ class LingxtendController {
     calibrated_ = false;
     last_us_ = now_us;
     first_step_ = true;
+    link_.feed(now_us);
     push_event(protocol::EventKind::Boot, no_fault<T>());
     if (f.raised()) raise(f, now_us);  // a drive silent or faulty from the start
   }
@@ -119,6 +132,25 @@ class LingxtendController {
   Report status() const;
 
   bool poll_event(protocol::Event<T>& e) { return events_.pop(e); }
+
+  // Anything at all from the host (keeps the link watchdog fed).
+  void link_activity(u32 now_us) { link_.feed(now_us); }
+
+  // The deferred reply of `clear` (session.hpp): handle() left it for later (true once), and
+  // the reply once the drives are ready or the clear failed.
+  bool take_deferred() {
+    const bool d = defer_;
+    defer_ = false;
+    return d;
+  }
+  bool poll_reply(Reply& r) {
+    if (!reply_ready_) return false;
+    r = deferred_;
+    reply_ready_ = false;
+    return true;
+  }
+  // True while `clear` waits for the drives.
+  bool clearing() const { return clearing_; }
 
   usize param_count() const { return lx::k_param_count; }
   protocol::ParamInfo<T> param(usize i) const {
@@ -206,11 +238,15 @@ class LingxtendController {
   }
 
   // Every fault path: the drives quick-stopped at once, the motion dropped, the alarm latched
-  // and announced. A latched emergency stop stays the reason.
+  // and announced. A latched emergency stop stays the reason; a `clear` under way fails with
+  // this fault, which is latched instead.
   void raise(const Fault<T>& f, u32 now_us) {
     hal_.quick_stop(now_us);
-    if (state_ == State::Alarm && fault_.status == Status::EmergencyStop &&
-        f.status != Status::EmergencyStop) {
+    if (clearing_) {
+      clearing_ = false;
+      answer(refuse(f));
+    } else if (state_ == State::Alarm && fault_.status == Status::EmergencyStop &&
+               f.status != Status::EmergencyStop) {
       return;
     }
     drop_motion();
@@ -219,10 +255,16 @@ class LingxtendController {
     push_event(protocol::EventKind::AlarmRaised, f);
   }
 
+  void answer(const Reply& r) {
+    deferred_ = r;
+    reply_ready_ = true;
+  }
+
   void drop_motion() {
     kind_ = lx::MotionKind::None;
     feed_hold_ = false;
     stopping_ = false;
+    stop_fault_ = no_fault<T>();
     feed_.set(static_cast<T>(1));
     qd_set_ = Inputs{};
   }
@@ -260,7 +302,9 @@ class LingxtendController {
   Reply start_hold(u32 now_us);
   Reply calibrate(const Request& r);
   Reply clear(u32 now_us);
+  void clearing_cycle(const BusReport& rep, u32 now_us);
   void begin_stop(bool hold);
+  void check_link(u32 now_us);
 
   // The member of the target's family the policy picks, from `from`.
   lingxtend::Choice<T> solve(const lingxtend::Target<T>& t, const Inputs& from,
@@ -297,8 +341,11 @@ class LingxtendController {
 
   // ---- the cycle's parts --------------------------------------------------------------------
 
+  // Every finite reading, in every state (a non-finite one keeps the last).
   void measure() {
-    for (u8 i = 0; i < k_servo_axes; ++i) q_meas_[i] = fb_[i].position - offset_[i];
+    for (u8 i = 0; i < k_servo_axes; ++i) {
+      if (math::isfinite(fb_[i].position)) q_meas_[i] = fb_[i].position - offset_[i];
+    }
   }
   void advance(T dt);  // the motion's setpoints at its next time
   // The setpoints the drives are sent, ahead of q_set_ by what lies between a write and the
@@ -336,9 +383,19 @@ class LingxtendController {
   bool first_step_ = true;
   bool feed_hold_ = false;
   bool stopping_ = false;
-  Status bus_now_ = Status::Ok;  // the last read's bus report
+  Fault<T> stop_fault_ = no_fault<T>();  // raised when the controlled stop under way ends
+  LinkWatchdog link_;
+  // `clear`: waiting for the drives since clear_us_, and its reply.
+  bool clearing_ = false;
+  u32 clear_us_ = 0;
+  bool defer_ = false;
+  bool reply_ready_ = false;
+  Reply deferred_{Status::Ok, protocol::Detail<T>{0, 0, 0}};
+  // The last report of the bus itself being faulty (a storm, frames that do not parse): what,
+  // where and when; `clear` is refused while it is recent.
+  Status bus_fault_ = Status::Ok;
   u8 bus_axis_ = k_servo_axes;
-  u16 bus_code_ = 0;
+  u32 bus_fault_us_ = 0;
 
   // Motion.
   lx::MotionKind kind_ = lx::MotionKind::None;

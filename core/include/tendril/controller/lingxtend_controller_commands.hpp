@@ -131,6 +131,17 @@ typename LingxtendController<T, H>::Reply LingxtendController<T, H>::start_rotat
   rq.start = q_set_;
   rq.heading_sweep_rad = deg(r.arg[0]);
   rq.pitch_change_rad = r.argc >= 2 ? deg(r.arg[1]) : static_cast<T>(0);
+  // No sweep beyond what the joints span (the heading is theta1 + theta2, the pitch theta3):
+  // refused as it is, not planned.
+  const T heading_span = model_.joint_rad[0].max - model_.joint_rad[0].min +
+                         model_.joint_rad[1].max - model_.joint_rad[1].min;
+  const T pitch_span = model_.joint_rad[2].max - model_.joint_rad[2].min;
+  if (!(math::fabs(rq.heading_sweep_rad) <= heading_span)) {
+    return refuse(Status::InvalidArgument, 1, r.arg[0], math::rad_to_deg(heading_span));
+  }
+  if (!(math::fabs(rq.pitch_change_rad) <= pitch_span)) {
+    return refuse(Status::InvalidArgument, 2, r.arg[1], math::rad_to_deg(pitch_span));
+  }
   rq.heading_limits = motion::AxisLimits<T>{lim.speed[2], lim.accel[2], lim.jerk[2]};
   rq.pitch_limits = motion::AxisLimits<T>{lim.speed[4], lim.accel[4], lim.jerk[4]};
   const lingxtend::RotatePlan<T> p =
@@ -219,21 +230,20 @@ typename LingxtendController<T, H>::Reply LingxtendController<T, H>::calibrate(c
 template <typename T, typename H>
 typename LingxtendController<T, H>::Reply LingxtendController<T, H>::clear(u32 now_us) {
   if (state_ != State::Alarm) return ok();
-  // Refused while the cause is still there: a drive's fault bit, or the bus still faulty.
+  if (clearing_) return refuse(Status::NotAllowed, 0, static_cast<T>(static_cast<u8>(state_)), 0);
+  // Refused while the cause is still there: a drive silent, or the bus still faulty.
   for (u8 i = 0; i < k_servo_axes; ++i) {
-    if (fb_[i].fault) {
-      return refuse(Status::ServoFault, lx::servo_axis(i), static_cast<T>(fb_[i].error_code), 0);
-    }
+    if (!fb_[i].present) return refuse(Status::ServoTimeout, lx::servo_axis(i));
   }
-  if (bus_now_ != Status::Ok) {
-    return refuse(bus_now_, lx::servo_axis(bus_axis_), static_cast<T>(bus_code_), 0);
+  if (bus_fault_ != Status::Ok && now_us - bus_fault_us_ < k_lx_bus_quiet_us) {
+    return refuse(bus_fault_, lx::servo_axis(bus_axis_));
   }
+  // The drives' faults reset and the drives enabled; the reply once they all are
+  // (clearing_cycle()).
   hal_.enable(true, now_us);
-  fault_ = no_fault<T>();
-  q_set_ = q_meas_;  // hold where the quick stop left the arm
-  set_goal(q_set_);
-  latch_hold();
-  go_idle();
+  clearing_ = true;
+  clear_us_ = now_us;
+  defer_ = true;
   return ok();
 }
 
@@ -258,6 +268,7 @@ template <typename T, typename H>
 typename LingxtendController<T, H>::Reply LingxtendController<T, H>::handle(const Request& r,
                                                                             u32 now_us) {
   using protocol::lx::Verb;
+  link_.feed(now_us);
   const usize need = r.verb == Verb::Joints || r.verb == Verb::Duck ? 6
                      : r.verb == Verb::Move || r.verb == Verb::Base ? 3
                      : r.verb == Verb::Rotate                       ? 1
@@ -330,6 +341,7 @@ typename LingxtendController<T, H>::Reply LingxtendController<T, H>::handle(cons
 
 template <typename T, typename H>
 void LingxtendController<T, H>::realtime(protocol::Realtime b, u32 now_us) {
+  link_.feed(now_us);
   switch (b) {
     case protocol::Realtime::StatusQuery:
       return;

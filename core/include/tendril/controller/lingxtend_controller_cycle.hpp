@@ -44,15 +44,27 @@ void LingxtendController<T, H>::step(u32 now_us) {
   const T dt = dt_us > 0 ? static_cast<T>(dt_us) * static_cast<T>(1e-6)
                          : static_cast<T>(period_us_) * static_cast<T>(1e-6);
 
-  // The drives: every bus fault and fault bit stops the arm.
+  // The drives: every bus fault and fault bit stops the arm. What they measure is taken in
+  // every state, alarms included.
   const BusReport rep = hal_.read(fb_, now_us);
-  bus_now_ = rep.status;
-  bus_axis_ = rep.axis;
-  bus_code_ = rep.error_code;
+  if (rep.status == Status::BusOverload || rep.status == Status::MalformedFrame) {
+    bus_fault_ = rep.status;
+    bus_axis_ = rep.axis;
+    bus_fault_us_ = now_us;
+  }
+  measure();
+  if (clearing_) {
+    clearing_cycle(rep, now_us);
+    if (clearing_ || state_ == State::Alarm) {
+      hold_commands();
+      hal_.write(cmd_, now_us);
+      return;
+    }
+  }
   Fault<T> f = lx::check_bus(rep, fb_);
   if (!f.raised()) f = lx::check_feedback(fb_);
-  if (!f.raised()) measure();
   if (f.raised() && state_ != State::Alarm) raise(f, now_us);
+  if (state_ != State::Alarm) check_link(now_us);
 
   if (state_ == State::Alarm) {
     hal_.quick_stop(now_us);  // every cycle until clear
@@ -160,7 +172,9 @@ void LingxtendController<T, H>::advance(T dt) {
       feed_.value() < static_cast<T>(k_lx_stopped_scale)) {
     qd_set_ = Inputs{};
     if (stopping_) {
+      const Fault<T> why = stop_fault_;  // a stop the controller began ends in its alarm
       go_idle();
+      if (why.raised()) raise(why, last_us_);
     } else {
       state_ = State::Holding;  // feed hold: the motion waits for '~'
     }
@@ -204,6 +218,59 @@ void LingxtendController<T, H>::lead_commands(T dt, T scale, bool sampled) {
     q_lead_[i] = q_set_[i] + (i < 2 ? slider_lead : joint_lead) * qd_set_[i];
     qd_lead_[i] = qd_set_[i];
   }
+}
+
+template <typename T, typename H>
+void LingxtendController<T, H>::check_link(u32 now_us) {
+  const T timeout_ms = params_[lx::ParamId::LinkTimeoutMs];
+  if (!(timeout_ms > 0) || !moving_state() || stopping_) return;
+  const u32 silent_us = link_.silence_us(now_us);
+  if (static_cast<T>(silent_us) <= timeout_ms * static_cast<T>(1000)) return;
+  const Fault<T> f = make_fault(Status::LinkTimeout, 0,
+                                static_cast<T>(silent_us) / static_cast<T>(1000), timeout_ms);
+  if (kind_ == lx::MotionKind::Hold) {
+    raise(f, now_us);  // the pose is held against a base no one reports any more
+    return;
+  }
+  begin_stop(false);  // along the path, then the alarm (advance())
+  stop_fault_ = f;
+}
+
+template <typename T, typename H>
+void LingxtendController<T, H>::clearing_cycle(const BusReport& rep, u32 now_us) {
+  // What the bus reports fails the clear; a drive's fault bit is what the reset clears.
+  Fault<T> f = rep.status != Status::Ok
+                   ? make_fault(rep.status, lx::servo_axis(rep.axis),
+                                static_cast<T>(rep.error_code), static_cast<T>(0))
+                   : lx::check_feedback(fb_);
+  if (f.raised()) {
+    raise(f, now_us);
+    return;
+  }
+  u8 first = k_servo_axes;  // the first drive not ready
+  for (u8 i = 0; i < k_servo_axes && first == k_servo_axes; ++i) {
+    if (!fb_[i].present || !fb_[i].enabled || fb_[i].fault) first = i;
+  }
+  if (first == k_servo_axes) {
+    clearing_ = false;
+    fault_ = no_fault<T>();
+    q_set_ = q_meas_;  // hold where the quick stop left the arm
+    set_goal(q_set_);
+    latch_hold();
+    go_idle();
+    link_.feed(now_us);
+    answer(ok());
+    return;
+  }
+  if (now_us - clear_us_ < k_lx_clear_timeout_us) return;
+  // Not ready in time: refused naming the drive; the alarm stays as it was.
+  const ServoFeedback<T>& d = fb_[first];
+  const i8 axis = lx::servo_axis(first);
+  clearing_ = false;
+  hal_.quick_stop(now_us);
+  answer(!d.present ? refuse(Status::ServoTimeout, axis)
+         : d.fault  ? refuse(Status::ServoFault, axis, static_cast<T>(d.error_code))
+                    : refuse(Status::NotAllowed, axis));
 }
 
 template <typename T, typename H>

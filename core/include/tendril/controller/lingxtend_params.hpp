@@ -45,6 +45,7 @@ enum class ParamId : u8 {
   Seg3Kd,
   ServoDelayMs,  // from write() to a drive following the setpoints (CANopen: two sync periods)
   SliderLagMs,   // the slider drives' velocity loop, as a first-order time constant
+  LinkTimeoutMs,  // host silence while the arm moves before a controlled stop (0 = off)
   Count
 };
 
@@ -78,6 +79,7 @@ struct ParamNames {
   char seg3_kd[8];
   char servo_delay_ms[15];
   char slider_lag_ms[14];
+  char link_timeout_ms[16];
 };
 
 struct ParamUnits {
@@ -106,6 +108,7 @@ inline const ParamNames& param_names() {
           "stop_ms",          "seg1_kp",           "seg1_ki",          "seg1_kd",
           "seg2_kp",          "seg2_ki",           "seg2_kd",          "seg3_kp",
           "seg3_ki",          "seg3_kd",           "servo_delay_ms",   "slider_lag_ms",
+          "link_timeout_ms",
       };
   return n;
 }
@@ -190,6 +193,8 @@ inline ParamSpec<T> param_spec(ParamId id) {
       return ParamSpec<T>{n.servo_delay_ms, u.ms, 10, 0, 100};
     case ParamId::SliderLagMs:
       return ParamSpec<T>{n.slider_lag_ms, u.ms, 2, 0, 100};
+    case ParamId::LinkTimeoutMs:
+      return ParamSpec<T>{n.link_timeout_ms, u.ms, 1000, 0, 60000};
     case ParamId::Count:
       break;
   }

@@ -17,6 +17,7 @@
 #include "tendril/arms/worm3dof_drive.hpp"
 #include "tendril/arms/worm3dof_model.hpp"
 #include "tendril/controller/fault.hpp"
+#include "tendril/controller/link_watchdog.hpp"
 #include "tendril/math/vec.hpp"
 #include "tendril/port/math.hpp"
 #include "tendril/port/types.hpp"
@@ -266,16 +267,6 @@ class CollisionMonitor {
   T filter_s_ = 0;   // the filter time constant k_ is for (s)
   T k_ = 0;          // dt / (filter + dt)
   T inv_dt_ = 0;     // 1 / dt (1/s)
-};
-
-// LinkTimeout: time since the host last sent anything.
-class LinkWatchdog {
- public:
-  void feed(u32 now_us) { last_us_ = now_us; }
-  u32 silence_us(u32 now_us) const { return now_us - last_us_; }  // wraps like the clock
-
- private:
-  u32 last_us_ = 0;
 };
 
 }  // namespace controller

@@ -27,7 +27,10 @@ struct Grammar {
   static constexpr Verb set = Verb::Set;
   static constexpr Verb status = Verb::Status;
   static constexpr Verb report = Verb::Report;
+  static constexpr Verb estop = Verb::Estop;
   static constexpr usize help_lines = k_help_lines;
+  // `clear` answers once the drives are enabled again: lines that arrive meanwhile wait.
+  static constexpr usize held_lines = 4;
 
   static Parsed parse(const char* text, usize n) { return parse_request<T>(text, n); }
   template <usize C>

@@ -35,12 +35,22 @@
 // Flow control is send-response: the host sends a line and waits for its ok/error before the
 // next one (real-time bytes may be sent at any moment). The session holds one line of at most
 // k_max_line characters; a full motion queue is the device's QueueFull reply.
+//
+// Deferred replies (a Grammar with held_lines > 0): a request the device can only answer after
+// some cycles (the LingXtend's `clear` waits for its drives) is left pending when the device's
+// take_deferred() says so after handle(); tick() then asks poll_reply(reply) and sends it when
+// it comes. Lines that arrive meanwhile are held (held_lines.hpp) and executed in order after
+// it; an `estop` among them stops the arm at once (and is answered in its turn); a line beyond
+// the held ones is refused with QueueFull. Such a Device also has
+//   bool take_deferred();                 // handle()'s reply is to come: true once
+//   bool poll_reply(protocol::Reply<T>& r);  // the deferred reply, once it is ready
 #pragma once
 
 #include "tendril/port/math.hpp"
 #include "tendril/port/types.hpp"
 #include "tendril/protocol/checksum.hpp"
 #include "tendril/protocol/format.hpp"
+#include "tendril/protocol/held_lines.hpp"
 #include "tendril/protocol/line_reader.hpp"
 #include "tendril/protocol/messages.hpp"
 #include "tendril/protocol/parser.hpp"
@@ -59,6 +69,8 @@ constexpr u32 k_max_report_period_us = 0x7fffffffu;
 // The worm arm's grammar (parser.hpp, commands.hpp): what a Grammar provides.
 //   Request, Parsed, Report             the request, the parser's result, the status report
 //   help, info, params, get, set, status, report   the verbs the session answers itself
+//   estop                               the verb that acts at once even while lines are held
+//   held_lines                          lines held while a reply is deferred (0: none deferred)
 //   parse(text, n)                      one line (without checksum) to a Parsed
 //   format_parse_error(b, parsed)       the error line of a line that did not parse
 //   help_lines, format_help(b, i)       the lines of `help`
@@ -77,7 +89,9 @@ struct WormGrammar {
   static constexpr Verb set = Verb::Set;
   static constexpr Verb status = Verb::Status;
   static constexpr Verb report = Verb::Report;
+  static constexpr Verb estop = Verb::Estop;
   static constexpr usize help_lines = k_help_lines;
+  static constexpr usize held_lines = 0;  // every reply is immediate
 
   static Parsed parse(const char* text, usize n) { return parse_request<T>(text, n); }
   template <usize C>
@@ -126,6 +140,7 @@ class Session {
         send();
         return;
       case ReaderEvent::Line:
+        if (pending_) return hold(o.text, o.size, now_us);
         on_line(o.text, o.size, now_us);
         return;
     }
@@ -136,8 +151,10 @@ class Session {
     for (usize i = 0; i < n; ++i) receive(bytes[i], now_us);
   }
 
-  // Periodic work: pushed status reports and events. Call every control cycle.
+  // Periodic work: a deferred reply, pushed status reports and events. Call every control
+  // cycle.
   void tick(u32 now_us) {
+    if (pending_) resolve_pending(now_us);
     Event<T> e{};
     for (usize k = 0; k < k_max_events_per_tick && device_.poll_event(e); ++k) {
       Grammar::format_event(out_, e, device_.arm_name(), device_.version());
@@ -159,8 +176,55 @@ class Session {
   bool checksum_replies() const { return checksum_; }
   // Drops a partly received line (e.g. when the link is reopened).
   void reset_input() { reader_.reset(); }
+  // True while a request's reply is deferred (lines that arrive meanwhile are held).
+  bool reply_pending() const { return pending_; }
 
  private:
+  using Request = typename Grammar::Request;
+
+  template <bool B>
+  struct Deferring {};
+  static bool started_deferred(Device&, Deferring<false>) { return false; }
+  static bool started_deferred(Device& d, Deferring<true>) { return d.take_deferred(); }
+  static bool poll_deferred(Device&, Reply<T>&, Deferring<false>) { return false; }
+  static bool poll_deferred(Device& d, Reply<T>& r, Deferring<true>) { return d.poll_reply(r); }
+  using Defers = Deferring<(Grammar::held_lines > 0)>;
+
+  // A line while a reply is outstanding: held for later; an emergency stop acts now.
+  void hold(const char* text, usize n, u32 now_us) {
+    const ChecksumCheck ck = check_checksum(text, n);
+    const typename Grammar::Parsed pr =
+        ck.status == Status::Ok ? Grammar::parse(text, ck.text_len) : typename Grammar::Parsed{};
+    const bool parsed = ck.status == Status::Ok && pr.status == Status::Ok;
+    if (parsed && pr.request.verb == Grammar::estop) {
+      device_.realtime(Realtime::EmergencyStop, now_us);
+    }
+    if (held_.push(text, n)) return;
+    if (!parsed) return on_line(text, n, now_us);  // its own error, now
+    ParamInfo<T> p{};
+    send_error(Status::QueueFull, Detail<T>{0, 0, static_cast<T>(held_.capacity)}, pr.request,
+               false, p);
+  }
+
+  // The deferred reply, once the device has it; then the held lines, in order (one of them
+  // may defer again).
+  void resolve_pending(u32 now_us) {
+    Reply<T> reply{Status::Ok, Detail<T>{0, 0, 0}};
+    if (!poll_deferred(device_, reply, Defers{})) return;
+    pending_ = false;
+    checksum_ = pending_checksum_;
+    send_reply(reply, pending_request_);
+    char line[k_max_line + 1];
+    usize n = 0;
+    while (!pending_ && held_.pop(line, n)) on_line(line, n, now_us);
+  }
+
+  void send_reply(const Reply<T>& reply, const Request& r) {
+    if (reply.status == Status::Ok) return send_ok();
+    ParamInfo<T> p{};
+    const bool has_param = r.verb == Grammar::set && device_.find_param(r.name, p);
+    send_error(reply.status, reply.detail, r, has_param, p);
+  }
   void on_line(const char* text, usize n, u32 now_us) {
     const ChecksumCheck ck = check_checksum(text, n);
     checksum_ = ck.present;
@@ -177,8 +241,6 @@ class Session {
     }
     execute(pr.request, now_us);
   }
-
-  using Request = typename Grammar::Request;
 
   void execute(const Request& r, u32 now_us) {
     switch (r.verb) {
@@ -219,10 +281,13 @@ class Session {
         return send_ok();
       default: {
         const Reply<T> reply = device_.handle(r, now_us);
-        if (reply.status == Status::Ok) return send_ok();
-        ParamInfo<T> p{};
-        const bool has_param = r.verb == Grammar::set && device_.find_param(r.name, p);
-        return send_error(reply.status, reply.detail, r, has_param, p);
+        if (started_deferred(device_, Defers{})) {
+          pending_ = true;
+          pending_request_ = r;
+          pending_checksum_ = checksum_;
+          return;
+        }
+        return send_reply(reply, r);
       }
     }
   }
@@ -278,6 +343,10 @@ class Session {
   Sink& sink_;
   LineReader reader_;
   LineBuffer<> out_;
+  HeldLines<Grammar::held_lines> held_;
+  bool pending_ = false;  // a deferred reply is outstanding
+  Request pending_request_{};
+  bool pending_checksum_ = false;
   bool checksum_ = false;
   T report_hz_ = 0;
   u32 report_period_us_ = 0;

@@ -73,6 +73,9 @@ struct VirtualLingxtendOptions {
   // 0 picks the drives' 100 ms in-process and 500 ms through the pty, where the PC running
   // both ends is not a real-time system.
   std::uint64_t drive_sync_timeout_us = 0;
+  // The drives' consumer time of the master's heartbeat (ms, can::MasterConfig::comm_loss_ms);
+  // 0 picks 100 ms in-process and 300 ms through the pty.
+  std::uint16_t drive_comm_loss_ms = 0;
   std::array<lingxtend::ServoParams, 6> servos = default_servos();
   // Where the drives power up (m, rad): the controller's reference pose, so that `calibrate`
   // with no arguments learns offsets of a few encoder counts.
@@ -114,8 +117,10 @@ class VirtualLingxtend : public link::Device {
 
   // Runs every control cycle due up to now_us (us since power-up); never goes back in time.
   // On the SlcanPty path a call more than two loop periods late runs one cycle, late, instead
-  // of all the missed ones (their SYNCs would reach the wall-clock bus in one burst).
+  // of all the missed ones (their SYNCs would reach the wall-clock bus in one burst). Only
+  // the bytes fed count as the host's activity (the controller's link timeout).
   void advance_to(u64 now_us);
+  // Runs for dt_s with the caller as the host: the link counts as alive on every cycle.
   void run_for(double dt_s);
   u64 now_us() const { return now_us_; }
 
@@ -174,6 +179,7 @@ class VirtualLingxtend : public link::Device {
   u64 next_cycle_us_ = 0;
   u64 next_base_us_ = 0;
   u64 bus_offset_us_ = 0;  // Simulated: the bus's time at controller power-up
+  bool host_here_ = false;  // run_for(): the caller is the host, alive every cycle
   std::function<void(const LxCycleView&)> on_cycle_;
 };
 
