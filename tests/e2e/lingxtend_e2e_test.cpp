@@ -46,6 +46,7 @@ struct Arm {
     port = std::make_unique<link::SerialPort>(sim.port());
     link::LineClientOptions o;
     o.default_timeout = k_wait;
+    o.keep_alive = 250ms;  // a host that waits still says it is there (link_timeout_ms)
     client = std::make_unique<link::LineClient>(*port, o);
   }
   static std::vector<std::string> with_arm(std::vector<std::string> args) {
@@ -273,7 +274,9 @@ TEST_P(BusFault, EndsInAStoppedArmWithAnAlarmNamingTheServo) {
   EXPECT_NE(alarm.find(c.names), std::string::npos) << alarm;
   link::StatusFields s = a.status();
   EXPECT_EQ(s.text("state"), "alarm") << s.line();
-  // Stopped: the measured joints no longer change.
+  // Stopped: the measured joints no longer change, once the fault's cause is over (a storm
+  // holds the drives' answers back while it lasts).
+  a.client->poll(700ms);
   const link::StatusFields s1 = a.settled(0.01);
   a.client->poll(500ms);
   const link::StatusFields s2 = a.status();
@@ -294,6 +297,71 @@ INSTANTIATE_TEST_SUITE_P(
         FaultCase{"TpdoOfTheWrongLength", {"--bad-pdo", "5@1.5"}, "603 malformed_frame", "theta3"},
         FaultCase{"GarbledSlcanLine", {"--garble-slcan", "1.5"}, "603 malformed_frame", "bus"}),
     [](const ::testing::TestParamInfo<FaultCase>& i) { return std::string(i.param.name); });
+
+// A sweep no rotation can make, once a loop without end in the angle wrap: answered, and the
+// arm still takes an emergency stop.
+TEST(LingxtendEndToEnd, AHugeRotateIsAnsweredAndTheEstopStillWorks) {
+  Arm a({"--calibrated"});
+  ASSERT_TRUE(a.up());
+  ASSERT_EQ(a.state(), "idle");
+  for (const char* line : {"rotate 1e20", "rotate -1e30", "rotate 3.4e38"}) {
+    const link::Response r = a.req(line);
+    EXPECT_FALSE(r.ok) << line << " -> " << r.line;
+    EXPECT_EQ(r.line.rfind("error ", 0), 0u) << line << " -> " << r.line;
+  }
+  EXPECT_EQ(a.state(), "idle");
+  ASSERT_TRUE(a.req("estop").ok);
+  const link::StatusFields s = a.status();
+  EXPECT_EQ(s.text("state"), "alarm");
+  EXPECT_EQ(s.text("fault"), "emergency_stop");
+}
+
+// A drive's fault is reset by `clear` (it used to take a restart), and the arm is ready when
+// `clear` answers: a motion sent at once is accepted. The same after an emergency stop. Over
+// the SLCAN pty, the hardware path.
+TEST(LingxtendEndToEnd, ClearResetsADriveFaultAndTheArmIsReadyWhenItAnswers) {
+  Arm a({"--calibrated", "--fault-servo", "3@1"});
+  ASSERT_TRUE(a.up());
+  const std::string alarm = a.client->wait_event(
+      [](const std::string& l) { return l.rfind("event alarm", 0) == 0; }, k_wait, "an alarm");
+  EXPECT_NE(alarm.find("601 servo_fault: theta1"), std::string::npos) << alarm;
+  link::Response r = a.req("clear");
+  ASSERT_TRUE(r.ok) << r.line;
+  EXPECT_EQ(a.state(), "idle");
+  ASSERT_TRUE(a.req("set speed_pct 20").ok);
+  r = a.req("joints 250 750 5 85 0 0");
+  ASSERT_TRUE(r.ok) << r.line;
+  EXPECT_EQ(a.wait_not("moving"), "idle");
+  ASSERT_TRUE(a.req("estop").ok);
+  r = a.req("clear");
+  ASSERT_TRUE(r.ok) << r.line;
+  r = a.req("joints 200 700 0 90 0 0");
+  ASSERT_TRUE(r.ok) << r.line;
+  EXPECT_EQ(a.wait_not("moving"), "idle");
+  EXPECT_EQ(a.status().text("fault"), "none");
+}
+
+// A client that goes quiet while the arm moves (crashed, unplugged): after link_timeout_ms the
+// controller stops the arm along its path and raises 515.
+TEST(LingxtendEndToEnd, AHostThatFallsSilentStopsTheArm) {
+  Arm a({"--calibrated", "--bus", "sim"});
+  ASSERT_TRUE(a.up());
+  ASSERT_TRUE(a.req("set speed_pct 10").ok);
+  a.client.reset();
+  a.port.reset();
+  link::SerialPort quiet(a.sim.port());
+  link::LineClientOptions o;
+  o.default_timeout = k_wait;  // no keep-alive: this host sends one line and nothing after
+  link::LineClient host(quiet, o);
+  const link::Response go = host.request("joints 500 1000 0 90 0 0", k_wait);
+  ASSERT_TRUE(go.ok) << go.line;
+  const std::string alarm = host.wait_event(
+      [](const std::string& l) { return l.rfind("event alarm", 0) == 0; }, k_wait, "an alarm");
+  EXPECT_NE(alarm.find("515 link_timeout"), std::string::npos) << alarm;
+  const link::StatusFields s = host.query_status(k_wait);
+  EXPECT_EQ(s.text("state"), "alarm") << s.line();
+  EXPECT_LT(s.numbers("q", 6)[1], 990) << "stopped short of the target: " << s.line();
+}
 
 TEST(LingxtendEndToEnd, MalformedLinesAreRefusedAndMoveNothing) {
   Arm a({"--calibrated"});

@@ -1,6 +1,8 @@
 // LineClient: requests and their replies, pushed lines, events, owed replies.
 #include "tendril/link/line_client.hpp"
 
+#include <algorithm>
+#include <chrono>
 #include <cstdio>
 
 #include "tendril/link/line_format.hpp"
@@ -114,6 +116,7 @@ Response LineClient::request(std::string_view line, Nanoseconds timeout) {
   restarted_ = false;
   const FlagScope in_flight(in_flight_);
   stream_.write(bytes, timeout);
+  last_sent_ = SteadyClock::now();
   while (!done_) {
     if (restarted_) {
       throw LinkError(LinkError::Kind::Protocol, "the controller on " + stream_.name() +
@@ -158,6 +161,7 @@ void LineClient::send_realtime(u8 byte) {
         "byte " + hex_byte(byte) + " is not a real-time command ('?', '!', '~' or 0x18)");
   }
   stream_.write(&byte, 1);
+  last_sent_ = SteadyClock::now();
 }
 
 StatusFields LineClient::query_status(Nanoseconds timeout) {
@@ -226,6 +230,14 @@ std::size_t LineClient::poll(Nanoseconds timeout) {
     handled += lines_dispatched_ - lines_before;
     return got;
   };
+  if (options_.keep_alive > Nanoseconds::zero()) {
+    // The keep-alive's own status lines arrive every keep_alive: wait out the whole time.
+    const auto deadline = SteadyClock::now() + timeout;
+    for (auto left = timeout; left > Nanoseconds::zero(); left = deadline - SteadyClock::now()) {
+      count_pump(left);
+    }
+    return handled;
+  }
   bool got = count_pump(timeout);
   for (int i = 0; got && i < 64; ++i) got = count_pump(Nanoseconds::zero());
   return handled;
@@ -239,6 +251,16 @@ std::optional<std::string> LineClient::next_pushed() {
 }
 
 bool LineClient::pump(Nanoseconds timeout) {
+  if (options_.keep_alive > Nanoseconds::zero()) {
+    const auto due = last_sent_ + options_.keep_alive;
+    if (SteadyClock::now() >= due) {
+      const u8 query = '?';
+      stream_.write(&query, 1);
+      last_sent_ = SteadyClock::now();
+    }
+    timeout = std::min<Nanoseconds>(timeout, last_sent_ + options_.keep_alive - SteadyClock::now());
+    if (timeout < Nanoseconds::zero()) timeout = Nanoseconds::zero();
+  }
   char buf[1024];
   const std::size_t n = stream_.read(buf, sizeof buf, timeout);
   if (n > 0) assembler_.feed(buf, n);

@@ -53,6 +53,10 @@ struct LineClientOptions {
                                  // receive buffer, protocol::k_max_line)
   std::size_t max_kept = 256;    // pushed lines (and events) kept unread; the oldest go first
   Nanoseconds default_timeout = std::chrono::seconds(5);  // for request() without a timeout
+  // While it waits, the client sends a status query '?' when it has sent nothing for this
+  // long, so that the controller's link timeout (a crashed host stops the arm) sees it alive;
+  // the status lines go where pushed status lines go. 0: never.
+  Nanoseconds keep_alive = Nanoseconds::zero();
 };
 
 class LineClient {
@@ -90,7 +94,7 @@ class LineClient {
   void clear_events() { events_.clear(); }
 
   // Reads what arrives within `timeout` (and whatever follows at once) and dispatches it.
-  // Returns the number of lines handled.
+  // Returns the number of lines handled. With keep_alive, reads for the whole `timeout`.
   std::size_t poll(Nanoseconds timeout);
 
   // Handlers for pushed lines; an empty function removes one. Lines without a handler go to
@@ -136,6 +140,7 @@ class LineClient {
   ByteStream& stream_;
   LineClientOptions options_;
   LineAssembler assembler_;
+  std::chrono::steady_clock::time_point last_sent_ = std::chrono::steady_clock::now();
 
   bool busy_ = false;       // inside request/poll/wait_event: handlers may not re-enter
   bool in_flight_ = false;  // a request is waiting for its final reply
