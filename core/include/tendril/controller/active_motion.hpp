@@ -76,8 +76,8 @@ inline T check_step_s(T duration_s) {
 
 // A refused trajectory as a Fault in protocol units: JointLimit names the joint, its angle
 // and the bound (deg); OutOfReach the shoulder-wrist distance and the reach it passes (mm);
-// Infeasible the drive axis, its speed, acceleration or jerk and the limit (deg/s, deg/s^2,
-// deg/s^3).
+// Infeasible the drive axis (1..3; +10 for its acceleration, +20 its jerk), the value and the
+// limit (deg/s, deg/s^2, deg/s^3).
 template <typename T>
 inline Fault<T> trajectory_fault(const worm3dof::Model<T>& m,
                                  const worm3dof::TrajectoryCheck<T>& c) {
@@ -88,7 +88,11 @@ inline Fault<T> trajectory_fault(const worm3dof::Model<T>& m,
     return make_fault(c.status, 0, ik.wrist_distance_m * static_cast<T>(1000),
                       lim * static_cast<T>(1000));
   }
-  return make_fault(c.status, static_cast<i8>(c.index), math::rad_to_deg(c.value),
+  const i8 quantity = c.status != Status::Infeasible                         ? 0
+                      : c.quantity == worm3dof::Quantity::Acceleration ? 10
+                      : c.quantity == worm3dof::Quantity::Jerk         ? 20
+                                                                       : 0;
+  return make_fault(c.status, static_cast<i8>(c.index + quantity), math::rad_to_deg(c.value),
                     math::rad_to_deg(c.limit));
 }
 

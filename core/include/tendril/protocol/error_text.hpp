@@ -196,12 +196,17 @@ void put_detail_message(LineBuffer<C>& b, Status s, const Detail<T>& d,
       return;
     case Status::Infeasible:
       if (d.value == 0 && d.limit == 0) {  // the planner names only the axis
-        put_axis(b, d.index);
+        put_axis(b, static_cast<i8>(d.index % 10));
         b.put(x.cannot_meet);
         return;
       }
-      put_axis(b, d.index);
-      put_value_limit(b, d, x.needed_comma, d.index > 0 ? x.deg_s : x.mm_s);
+      // A drive axis's speed (index 1..3), acceleration (11..13) or jerk (21..23).
+      put_axis(b, static_cast<i8>(d.index % 10));
+      put_value_limit(b, d, x.needed_comma,
+                      d.index <= 0    ? x.mm_s
+                      : d.index > 20  ? x.deg_s3
+                      : d.index > 10  ? x.deg_s2
+                                      : x.deg_s);
       b.put(x.allowed);
       return;
     case Status::UnknownCommand:
@@ -214,6 +219,15 @@ void put_detail_message(LineBuffer<C>& b, Status s, const Detail<T>& d,
       return;
     case Status::NotAllowed:
       put_command(b, c);
+      if (d.index > 0) {  // calibrate: a motor still turning, when and how long it must rest
+        b.put(x.refused_motor);
+        put_index(b, x.motor, d.index);
+        b.put(x.turned);
+        put_quantity(b, d.value, x.ms);
+        b.put(x.still_for);
+        put_quantity(b, d.limit, x.ms);
+        return;
+      }
       b.put(x.not_allowed_while);
       b.put(state_word(c.state));
       return;

@@ -50,11 +50,11 @@ struct Texts {
   Tiny joint, axis, motor, servo, index;
   Word endpoint;
   Tiny request, value;
-  Tiny deg, mm, deg_s, mm_s, volt, percent, ms;
+  Tiny deg, mm, deg_s, deg_s2, deg_s3, mm_s, volt, percent, ms;
   Phrase argument, not_accepted, limit_open, outside, comma, required;
   Phrase target, links_reach, above_upper, below_lower, from_singular, from_base_axis, needed;
   Phrase cannot_meet, needed_comma, allowed, not_a_command, queue_holds, retry_after;
-  Phrase not_allowed_while;
+  Phrase not_allowed_while, refused_motor, turned, still_for;
   Sentence needs_calibrate;
   Phrase refused_alarm, latched_clear, outputs_off, over_its_limit, lags, comma_limit, driven_at,
       duty_still, effort_off, host_silent;
@@ -166,6 +166,8 @@ inline const Texts& texts() {
       {"deg"},
       {"mm"},
       {"deg/s"},
+      {"deg/s^2"},
+      {"deg/s^3"},
       {"mm/s"},
       {"V"},
       {"%"},
@@ -190,6 +192,9 @@ inline const Texts& texts() {
       {"queue holds "},
       {" motions, retry after motion_complete"},
       {" not allowed while "},
+      {" refused: "},
+      {"turned "},
+      {" ago; it must stand still for "},
       {" needs calibrate first (arm at the calibration posture)"},
       {" refused: alarm "},
       {" latched, send clear"},
