@@ -12,7 +12,8 @@ namespace {
 
 // The 36 set-up writes of node `n`, spelled out from the layout in lingxtend_bus.hpp (not from
 // lingxtend_setup.hpp, which the master uses): each PDO disabled, transmission type 1 (sync),
-// mapping cleared, entries, count, enabled; heartbeat 50 ms, quick stop option 2, CSP (8).
+// mapping cleared, entries, count, enabled; heartbeat 50 ms, the master's heartbeat consumed
+// (100 ms) and its loss a fault, quick stop option 2, CSP (8).
 std::vector<SdoRecord> expected_setup(u8 n) {
   return {
       {false, 0x1400, 1, 0x80000200u + n, 4},
@@ -224,8 +225,24 @@ TEST_F(BringUpTest, SeveralFailuresAreAllListed) {
 TEST(ServoBusConfig, PaperRateFitsAMegabitBus) {
   const MasterResult r = ServoBusMaster::check_config(MasterConfig{}, 1000000, "can0");
   ASSERT_TRUE(r.ok()) << r.message;
-  // 2995 bits per 16.667 ms (17.97 %) plus 6 x 65 bits per 50 ms (0.78 %), rounded up.
+  // 2995 bits per 16.667 ms (17.97 %) plus 6 x 65 bits per 50 ms and the master's 65 bits per
+  // 20 ms (1.1 %), rounded up.
   EXPECT_TRUE(contains(r.message, "bus load up to 19.1 %")) << r.message;
+}
+
+// The drives' watch of the master must hear at least two of its heartbeats, which go out with
+// a sync cycle at least 20 ms after the last.
+TEST(ServoBusConfig, ADriveWatchShorterThanTwoHeartbeatGapsIsRefused) {
+  MasterConfig c;
+  c.sync_period = 40000us;  // heartbeats up to 60 ms apart: 120 ms needed, 100 ms set
+  MasterResult r = ServoBusMaster::check_config(c, 1000000, "can0");
+  EXPECT_EQ(r.status, Status::InvalidArgument);
+  EXPECT_TRUE(contains(r.message, "comm_loss_ms 100 ms")) << r.message;
+  EXPECT_TRUE(contains(r.message, "at least 120 ms")) << r.message;
+  c.comm_loss_ms = 120;
+  EXPECT_TRUE(ServoBusMaster::check_config(c, 1000000, "can0").ok());
+  c.comm_loss_ms = 0;  // no watch at all: nothing to fit
+  EXPECT_TRUE(ServoBusMaster::check_config(c, 1000000, "can0").ok());
 }
 
 TEST(ServoBusConfig, PeriodThatDoesNotFitIsRefusedWithTheFigures) {

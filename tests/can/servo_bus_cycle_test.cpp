@@ -152,7 +152,7 @@ TEST_F(CycleTest, SetpointsAreConvertedToDriveUnits) {
   EXPECT_EQ(rpdo2_of(attempted_on(0x305, from).at(0)).target_torque, 100);
   EXPECT_EQ(rpdo2_of(attempted_on(0x302, from).at(0)).target_torque, -250);
   // Every cycle: SYNC first, then RPDO1 and RPDO2 to each drive (applied at the next SYNC),
-  // and the master's own heartbeat when 20 ms have passed since the last.
+  // and the master's own heartbeat when its 20 ms schedule is due.
   const usize n = bus.attempted.size() - from;
   ASSERT_TRUE(n == 13u || n == 14u) << n;
   EXPECT_EQ(bus.attempted.at(from).id, 0x080u);

@@ -248,7 +248,8 @@ TEST_F(FaultTest, RefusedSendsAreABusOverload) {
   const BusReport r2 = cycle();
   EXPECT_EQ(r2.status, Status::BusOverload);
   EXPECT_EQ(r2.axis, 6);
-  EXPECT_TRUE(contains(master.last_fault_message(), "refused 1 of 1"))
+  // 13 frames a cycle, 14 with the master's heartbeat (due in the first cycle after arming).
+  EXPECT_TRUE(contains(master.last_fault_message(), "refused 1 of 14 frames"))
       << master.last_fault_message();
   EXPECT_TRUE(contains(master.last_fault_message(), "0x305")) << master.last_fault_message();
   EXPECT_GE(master.stats().sends_refused, 1u);

@@ -249,8 +249,8 @@ TYPED_TEST(LxState, ClearIsRefusedWhileADriveIsSilent) {
   r.cycle();
   ASSERT_EQ(r.c.state(), State::Alarm);
   const int enables = r.hal.enables;
-  EXPECT_EQ(r.reply("clear").rfind("error 600 servo_timeout: clear refused: slider 1", 0), 0u)
-      << r.reply("clear");
+  const std::string refused = r.reply("clear");
+  EXPECT_EQ(refused.rfind("error 600 servo_timeout: clear refused: slider 1", 0), 0u) << refused;
   EXPECT_EQ(r.hal.enables, enables);
   EXPECT_EQ(r.c.state(), State::Alarm);
   r.hal.absent[0] = false;
@@ -331,6 +331,40 @@ TYPED_TEST(LxState, ASilentHostGetsAControlledStopThenAlarm515) {
   q.host_silent = true;
   EXPECT_TRUE(q.run_until_idle(20));
   EXPECT_EQ(q.c.state(), State::Idle);
+}
+
+// While `clear` waits, 4 entries are held in their order, a line the reader refused among
+// them; the lines after are refused in their turn, never answered ahead of it.
+TYPED_TEST(LxState, WhatArrivesBeyondTheHeldLinesIsRefusedInItsTurn) {
+  using T = TypeParam;
+  LxRig<T> r;
+  r.reply("calibrate");
+  r.reply("estop");
+  r.cycle();
+  const std::string too_long(120, 'x');
+  EXPECT_TRUE(r.send("clear").empty());
+  EXPECT_TRUE(r.send("status").empty());
+  EXPECT_TRUE(r.send(too_long).empty()) << "the reader's refusal waits its turn too";
+  EXPECT_TRUE(r.send("status").empty());
+  EXPECT_TRUE(r.send("status").empty());
+  EXPECT_TRUE(r.send("status").empty()) << "beyond the 4 held: refused in its turn";
+  EXPECT_TRUE(r.send(too_long).empty());
+  const std::size_t at = r.sink.lines.size();
+  r.cycle();
+  std::vector<std::string> got(r.sink.lines.begin() + static_cast<long>(at), r.sink.lines.end());
+  ASSERT_EQ(got.size(), 10u);
+  EXPECT_EQ(got[0], "ok");  // clear
+  EXPECT_EQ(got[1].rfind("status state=idle", 0), 0u) << got[1];
+  EXPECT_EQ(got[2], "ok");
+  EXPECT_EQ(got[3].rfind("error 402 line_too_long", 0), 0u) << got[3];
+  EXPECT_EQ(got[4].rfind("status state=idle", 0), 0u) << got[4];
+  EXPECT_EQ(got[5], "ok");
+  EXPECT_EQ(got[6].rfind("status state=idle", 0), 0u) << got[6];
+  EXPECT_EQ(got[7], "ok");
+  for (int i = 8; i < 10; ++i) {
+    EXPECT_EQ(got[i],
+              "error 403 queue_full: 4 lines wait for a reply already: this line was not run");
+  }
 }
 
 // A fault of the bus as a whole (no drive named: a foreign node's storm, a line from the

@@ -36,6 +36,24 @@ TEST(Worm3dofDrive, Motor3FollowsPhi2PlusPhi3) {
   EXPECT_NEAR(a[2], deg<double>(30), 1e-15);     // = theta2 + theta3: the forearm's elevation
 }
 
+// joint_sign_of_axis against the mapping itself: turning one drive axis forward, the others
+// held, moves each joint (theta4 the passive one) the way the table says, or not at all.
+TEST(Worm3dofDrive, WhichWayEachJointTurnsWithEachDriveAxis) {
+  const auto m = default_model<double>();
+  const Joints<double> q = complete(m, deg<double>(10), deg<double>(100), deg<double>(-70));
+  const Vec3<double> a = axis_from_control(control_angles(q));
+  for (usize axis = 0; axis < 3; ++axis) {
+    Vec3<double> b = a;
+    b[axis] += 1e-3;
+    const Joints<double> r = joints_from_control(m, control_from_axis(b));
+    for (usize j = 0; j < 4; ++j) {
+      const double d = r[j] - q[j];
+      const int sign = d > 1e-9 ? 1 : d < -1e-9 ? -1 : 0;
+      EXPECT_EQ(sign, joint_sign_of_axis(j, axis)) << "joint " << j + 1 << ", axis " << axis + 1;
+    }
+  }
+}
+
 TEST(Worm3dofDrive, EncoderResolutionFromTheMotorData) {
   auto m = default_model<double>();
   // 11 Hall pulses x 280 worm reduction = 3080 per gearmotor output turn (section 2.5),

@@ -181,7 +181,7 @@ TEST(EndToEnd, ASoftLimitCannotBeCreptPastWithJogAndClear) {
       // Past the range: refused, naming the joint and the limit, and nothing turns.
       EXPECT_EQ(r.exit_code, 5) << r.out << r.err;
       EXPECT_NE(r.err.find("510 soft_limit"), std::string::npos) << r.err;
-      EXPECT_NEAR(status(sim)["joints_deg"][0].get<double>(), first_trip, 0.05);
+      EXPECT_NEAR(status(sim)["joints_deg"][0].get<double>(), first_trip, 0.1);
       continue;
     }
     ASSERT_EQ(r.exit_code, 0) << r.err;

@@ -204,7 +204,10 @@ TEST(LingxtendSafety, ASilentHostStopsAMovingArm) {
   EXPECT_GE(arm.now_us() - t0, 1'000'000u);
   arm.run_for(0.5);
   EXPECT_LT(true_q(arm)[1], 990.0) << "stopped short of the target";
-  EXPECT_TRUE(lines_of(arm.take_output()).size() > 0);
+  bool announced = false;
+  for (const std::string& l : lines_of(arm.take_output()))
+    announced = announced || l.rfind("event alarm 515 link_timeout", 0) == 0;
+  EXPECT_TRUE(announced);
 }
 
 }  // namespace

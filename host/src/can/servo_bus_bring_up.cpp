@@ -10,6 +10,7 @@
 // The six drives are configured in parallel, each on its own SDO channel with one request
 // outstanding at a time (CiA 301 allows one transfer per channel).
 #include <array>
+#include <cmath>
 #include <cstdarg>
 #include <cstdio>
 #include <string>
@@ -139,6 +140,17 @@ MasterResult ServoBusMaster::check_config(const MasterConfig& config, u32 bitrat
                    static_cast<unsigned>(cycle_bits), ms(bt::bits_to_us(cycle_bits, bitrate)),
                    static_cast<unsigned>(bt::lingxtend::heartbeat_bits_per_s(lx::k_drives, true)),
                    load / 10.0, limit / 10.0, shortest / 1000.0, 1e6 / shortest)};
+  }
+  // The master's heartbeat goes out with the first sync cycle 20 ms after the last: gaps up to
+  // 20 ms + a period. The drives must hear at least two in their consumer time.
+  const u32 gap_us = lx::k_master_heartbeat_ms * 1000u + period;
+  if (config.comm_loss_ms != 0 && static_cast<u32>(config.comm_loss_ms) * 1000u < 2u * gap_us) {
+    return {Status::InvalidArgument, k_axes,
+            format("the drives' watch of the master (comm_loss_ms %u ms) is shorter than two of "
+                   "its heartbeat gaps at a sync period of %.3f ms (up to %.3f ms each): make it "
+                   "at least %.0f ms, or 0 to turn the watch off",
+                   static_cast<unsigned>(config.comm_loss_ms), period / 1000.0, gap_us / 1000.0,
+                   std::ceil(2.0 * gap_us / 1000.0))};
   }
   return {Status::Ok, k_axes,
           format("sync period %.3f ms (%.1f Hz) on %s at %u kbit/s: bus load up to %.1f %%",

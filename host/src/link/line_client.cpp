@@ -233,9 +233,11 @@ std::size_t LineClient::poll(Nanoseconds timeout) {
   if (options_.keep_alive > Nanoseconds::zero()) {
     // The keep-alive's own status lines arrive every keep_alive: wait out the whole time.
     const auto deadline = SteadyClock::now() + timeout;
-    for (auto left = timeout; left > Nanoseconds::zero(); left = deadline - SteadyClock::now()) {
-      count_pump(left);
-    }
+    auto left = timeout;
+    do {
+      count_pump(left > Nanoseconds::zero() ? left : Nanoseconds::zero());
+      left = deadline - SteadyClock::now();
+    } while (left > Nanoseconds::zero());
     return handled;
   }
   bool got = count_pump(timeout);

@@ -64,8 +64,9 @@ namespace controller {
 constexpr usize k_lx_event_capacity = 4;
 // The controlled-stop and feed-hold ramp ends when the speed scale is below this.
 constexpr float k_lx_stopped_scale = 1e-4f;
-// The longest `clear` waits for every drive to reach operation enabled (us): the fault resets
-// and the enable sequence take some ten sync periods (170 ms at the paper's 60 Hz).
+// The longest `clear` waits for every drive to reach operation enabled (us), at least: the
+// fault resets and the enable sequence take some ten sync periods (170 ms at the paper's
+// 60 Hz); with slower buses, 20 servo delays (servo_delay_ms is about two sync periods).
 constexpr u32 k_lx_clear_timeout_us = 2000000u;
 // `clear` is refused while the bus reported a storm or frames that do not parse this recently
 // (us): such reports come once per sync period while the cause lasts.
@@ -133,7 +134,9 @@ class LingxtendController {
 
   bool poll_event(protocol::Event<T>& e) { return events_.pop(e); }
 
-  // Anything at all from the host (keeps the link watchdog fed).
+  // Anything at all from the host (keeps the link watchdog fed): the transport calls it for the
+  // bytes it receives; handle() does not, as in-process requests (the base's odometry) are
+  // not the host.
   void link_activity(u32 now_us) { link_.feed(now_us); }
 
   // The deferred reply of `clear` (session.hpp): handle() left it for later (true once), and
@@ -238,17 +241,15 @@ class LingxtendController {
   }
 
   // Every fault path: the drives quick-stopped at once, the motion dropped, the alarm latched
-  // and announced. A latched emergency stop stays the reason; a `clear` under way fails with
-  // this fault, which is latched instead.
+  // and announced. A `clear` under way fails with this fault. A latched emergency stop stays
+  // the reason (and a second one is not announced again).
   void raise(const Fault<T>& f, u32 now_us) {
     hal_.quick_stop(now_us);
     if (clearing_) {
       clearing_ = false;
       answer(refuse(f));
-    } else if (state_ == State::Alarm && fault_.status == Status::EmergencyStop &&
-               f.status != Status::EmergencyStop) {
-      return;
     }
+    if (state_ == State::Alarm && fault_.status == Status::EmergencyStop) return;
     drop_motion();
     state_ = State::Alarm;
     fault_ = f;

@@ -268,7 +268,6 @@ template <typename T, typename H>
 typename LingxtendController<T, H>::Reply LingxtendController<T, H>::handle(const Request& r,
                                                                             u32 now_us) {
   using protocol::lx::Verb;
-  link_.feed(now_us);
   const usize need = r.verb == Verb::Joints || r.verb == Verb::Duck ? 6
                      : r.verb == Verb::Move || r.verb == Verb::Base ? 3
                      : r.verb == Verb::Rotate                       ? 1
@@ -341,7 +340,6 @@ typename LingxtendController<T, H>::Reply LingxtendController<T, H>::handle(cons
 
 template <typename T, typename H>
 void LingxtendController<T, H>::realtime(protocol::Realtime b, u32 now_us) {
-  link_.feed(now_us);
   switch (b) {
     case protocol::Realtime::StatusQuery:
       return;

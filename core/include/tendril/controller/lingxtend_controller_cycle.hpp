@@ -51,6 +51,8 @@ void LingxtendController<T, H>::step(u32 now_us) {
     bus_fault_ = rep.status;
     bus_axis_ = rep.axis;
     bus_fault_us_ = now_us;
+  } else if (bus_fault_ != Status::Ok && now_us - bus_fault_us_ >= k_lx_bus_quiet_us) {
+    bus_fault_ = Status::Ok;  // quiet long enough (and never mistaken after the clock wraps)
   }
   measure();
   if (clearing_) {
@@ -262,7 +264,10 @@ void LingxtendController<T, H>::clearing_cycle(const BusReport& rep, u32 now_us)
     answer(ok());
     return;
   }
-  if (now_us - clear_us_ < k_lx_clear_timeout_us) return;
+  const u32 timeout_us = math::max(
+      k_lx_clear_timeout_us,
+      static_cast<u32>(params_[lx::ParamId::ServoDelayMs] * static_cast<T>(20000)));
+  if (now_us - clear_us_ < timeout_us) return;
   // Not ready in time: refused naming the drive; the alarm stays as it was.
   const ServoFeedback<T>& d = fb_[first];
   const i8 axis = lx::servo_axis(first);

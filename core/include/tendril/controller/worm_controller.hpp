@@ -397,7 +397,6 @@ class WormController {
     plan_end_ = Pose<T>{p_set_, q_set_};
   }
 
-  // Position control starts from rest at the present target: no bump, no history.
   // How far each joint is outside its soft range now (rad; negative inside).
   T excess(usize j) const {
     const worm3dof::Range<T>& r = limits_.soft.range[j];
@@ -420,11 +419,13 @@ class WormController {
         return make_fault(Status::SoftLimit, static_cast<i8>(j + 1), math::rad_to_deg(q_meas_[j]),
                           math::rad_to_deg(q_meas_[j] < r.min ? r.min : r.max));
       }
-      excess_allow_[j] = math::max(math::min(excess_allow_[j], e + deg(static_cast<T>(0.2))), margin);
+      const T gained = math::min(excess_allow_[j], e + deg(static_cast<T>(0.2)));
+      excess_allow_[j] = math::max(gained, margin);
     }
     return no_fault<T>();
   }
 
+  // Position control starts from rest at the present target: no bump, no history.
   void enter_position_control() {
     set_excess_allowance();
     for (usize i = 0; i < 3; ++i) {

@@ -213,6 +213,11 @@ void put_detail_message(LineBuffer<C>& b, Status s, const Detail<T>& d,
       b.put(x.not_a_command);
       return;
     case Status::QueueFull:
+      if (d.index == k_held_full) {
+        b.put_uint(d.limit > 0 ? static_cast<u32>(d.limit) : 0u);
+        b.put(x.lines_wait);
+        return;
+      }
       b.put(x.queue_holds);
       b.put_uint(d.limit > 0 ? static_cast<u32>(d.limit) : 0u);
       b.put(x.retry_after);

@@ -92,6 +92,10 @@ struct Detail {
 // The one reply to one request. status Ok means "ok"; anything else is "error CODE ...".
 // Requests whose answer is data (get, info, params, help, status) get the data as lines
 // before the final ok; the controller exposes that data through its own accessors.
+// QueueFull's detail index for a line the session refused because the lines it holds while a
+// reply is deferred are full (session.hpp); the limit is how many it holds.
+constexpr i8 k_held_full = 1;
+
 template <typename T>
 struct Reply {
   Status status;

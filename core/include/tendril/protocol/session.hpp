@@ -33,15 +33,15 @@
 // its CR LF. Time (us since any origin, wrapping) is passed in, never read.
 //
 // Flow control is send-response: the host sends a line and waits for its ok/error before the
-// next one (real-time bytes may be sent at any moment). The session holds one line of at most
-// k_max_line characters; a full motion queue is the device's QueueFull reply.
+// next one (real-time bytes may be sent at any moment). The session assembles one line of at
+// most k_max_line characters; a full motion queue is the device's QueueFull reply.
 //
 // Deferred replies (a Grammar with held_lines > 0): a request the device can only answer after
 // some cycles (the LingXtend's `clear` waits for its drives) is left pending when the device's
 // take_deferred() says so after handle(); tick() then asks poll_reply(reply) and sends it when
 // it comes. Lines that arrive meanwhile are held (held_lines.hpp) and executed in order after
-// it; an `estop` among them stops the arm at once (and is answered in its turn); a line beyond
-// the held ones is refused with QueueFull. Such a Device also has
+// it; an `estop` among them stops the arm at once (and is answered in its turn); lines beyond
+// the held ones are refused with QueueFull, in their turn. Such a Device also has
 //   bool take_deferred();                 // handle()'s reply is to come: true once
 //   bool poll_reply(protocol::Reply<T>& r);  // the deferred reply, once it is ready
 #pragma once
@@ -136,11 +136,12 @@ class Session {
         }
         return;
       case ReaderEvent::Error:
+        if (pending_) return hold_error(o, Defers{});
         format_reader_error(out_, o);
         send();
         return;
       case ReaderEvent::Line:
-        if (pending_) return hold(o.text, o.size, now_us);
+        if (pending_) return hold_line(o.text, o.size, now_us, Defers{});
         on_line(o.text, o.size, now_us);
         return;
     }
@@ -154,7 +155,7 @@ class Session {
   // Periodic work: a deferred reply, pushed status reports and events. Call every control
   // cycle.
   void tick(u32 now_us) {
-    if (pending_) resolve_pending(now_us);
+    if (pending_) resolve_pending(now_us, Defers{});
     Event<T> e{};
     for (usize k = 0; k < k_max_events_per_tick && device_.poll_event(e); ++k) {
       Grammar::format_event(out_, e, device_.arm_name(), device_.version());
@@ -182,41 +183,67 @@ class Session {
  private:
   using Request = typename Grammar::Request;
 
+  // ---- deferred replies: only a Grammar with held_lines > 0 instantiates these -------------
   template <bool B>
   struct Deferring {};
-  static bool started_deferred(Device&, Deferring<false>) { return false; }
-  static bool started_deferred(Device& d, Deferring<true>) { return d.take_deferred(); }
-  static bool poll_deferred(Device&, Reply<T>&, Deferring<false>) { return false; }
-  static bool poll_deferred(Device& d, Reply<T>& r, Deferring<true>) { return d.poll_reply(r); }
   using Defers = Deferring<(Grammar::held_lines > 0)>;
 
-  // A line while a reply is outstanding: held for later; an emergency stop acts now.
-  void hold(const char* text, usize n, u32 now_us) {
-    const ChecksumCheck ck = check_checksum(text, n);
-    const typename Grammar::Parsed pr =
-        ck.status == Status::Ok ? Grammar::parse(text, ck.text_len) : typename Grammar::Parsed{};
-    const bool parsed = ck.status == Status::Ok && pr.status == Status::Ok;
-    if (parsed && pr.request.verb == Grammar::estop) {
-      device_.realtime(Realtime::EmergencyStop, now_us);
-    }
-    if (held_.push(text, n)) return;
-    if (!parsed) return on_line(text, n, now_us);  // its own error, now
-    ParamInfo<T> p{};
-    send_error(Status::QueueFull, Detail<T>{0, 0, static_cast<T>(held_.capacity)}, pr.request,
-               false, p);
+  // handle() left its reply for later: remember the request and the checksum mode.
+  bool defer(const Request&, Deferring<false>) { return false; }
+  bool defer(const Request& r, Deferring<true>) {
+    if (!device_.take_deferred()) return false;
+    pending_ = true;
+    deferred_.request = r;
+    deferred_.checksum = checksum_;
+    return true;
   }
 
-  // The deferred reply, once the device has it; then the held lines, in order (one of them
-  // may defer again).
-  void resolve_pending(u32 now_us) {
+  // A line while a reply is outstanding waits its turn; an emergency stop acts now. Once the
+  // held entries are full, every later line is refused in its turn (overflow).
+  void hold_line(const char*, usize, u32, Deferring<false>) {}
+  void hold_line(const char* text, usize n, u32 now_us, Deferring<true>) {
+    const ChecksumCheck ck = check_checksum(text, n);
+    if (ck.status == Status::Ok) {
+      const typename Grammar::Parsed pr = Grammar::parse(text, ck.text_len);
+      if (pr.status == Status::Ok && pr.request.verb == Grammar::estop) {
+        device_.realtime(Realtime::EmergencyStop, now_us);
+      }
+    }
+    if (deferred_.overflow == 0 && held_.push_line(text, n)) return;
+    if (deferred_.overflow < 255) ++deferred_.overflow;
+  }
+  void hold_error(const ReaderOutput&, Deferring<false>) {}
+  void hold_error(const ReaderOutput& o, Deferring<true>) {
+    if (deferred_.overflow == 0 && held_.push_error(o)) return;
+    if (deferred_.overflow < 255) ++deferred_.overflow;
+  }
+
+  // The deferred reply, once the device has it; then the held entries and the overflow, in
+  // order (a held line may defer again).
+  void resolve_pending(u32, Deferring<false>) {}
+  void resolve_pending(u32 now_us, Deferring<true>) {
     Reply<T> reply{Status::Ok, Detail<T>{0, 0, 0}};
-    if (!poll_deferred(device_, reply, Defers{})) return;
+    if (!device_.poll_reply(reply)) return;
     pending_ = false;
-    checksum_ = pending_checksum_;
-    send_reply(reply, pending_request_);
-    char line[k_max_line + 1];
-    usize n = 0;
-    while (!pending_ && held_.pop(line, n)) on_line(line, n, now_us);
+    checksum_ = deferred_.checksum;
+    send_reply(reply, deferred_.request);
+    HeldEntry e;
+    while (!pending_ && held_.pop(e)) {
+      if (e.error == Status::Ok) {
+        on_line(e.text, e.size, now_us);
+        continue;
+      }
+      const ReaderOutput o{ReaderEvent::Error, Realtime::StatusQuery, e.error, e.bad_byte,
+                           e.bad_column, nullptr, 0};
+      format_reader_error(out_, o);
+      send();
+    }
+    for (; !pending_ && deferred_.overflow > 0; --deferred_.overflow) {
+      ParamInfo<T> p{};
+      send_error(Status::QueueFull,
+                 Detail<T>{k_held_full, 0, static_cast<T>(Grammar::held_lines)}, Request{},
+                 false, p);
+    }
   }
 
   void send_reply(const Reply<T>& reply, const Request& r) {
@@ -281,12 +308,7 @@ class Session {
         return send_ok();
       default: {
         const Reply<T> reply = device_.handle(r, now_us);
-        if (started_deferred(device_, Defers{})) {
-          pending_ = true;
-          pending_request_ = r;
-          pending_checksum_ = checksum_;
-          return;
-        }
+        if (defer(r, Defers{})) return;
         return send_reply(reply, r);
       }
     }
@@ -343,10 +365,18 @@ class Session {
   Sink& sink_;
   LineReader reader_;
   LineBuffer<> out_;
+  // A deferred reply outstanding, its request, and what arrived meanwhile.
+  template <usize N, typename R>
+  struct DeferredState {
+    R request{};
+    bool checksum = false;
+    u8 overflow = 0;  // lines beyond the held ones, refused in their turn
+  };
+  template <typename R>
+  struct DeferredState<0, R> {};
+  bool pending_ = false;
+  DeferredState<Grammar::held_lines, Request> deferred_;
   HeldLines<Grammar::held_lines> held_;
-  bool pending_ = false;  // a deferred reply is outstanding
-  Request pending_request_{};
-  bool pending_checksum_ = false;
   bool checksum_ = false;
   T report_hz_ = 0;
   u32 report_period_us_ = 0;

@@ -55,7 +55,7 @@ struct Texts {
   Phrase target, links_reach, above_upper, below_lower, from_singular, from_base_axis, needed;
   Phrase cannot_meet, needed_comma, allowed, not_a_command, queue_holds, retry_after;
   Phrase not_allowed_while, refused_motor, turned, still_for;
-  Sentence needs_calibrate;
+  Sentence needs_calibrate, lines_wait;
   Phrase refused_alarm, latched_clear, outputs_off, over_its_limit, lags, comma_limit, driven_at,
       duty_still, effort_off, host_silent;
   Sentence not_stored, params_corrupt, params_version, expected, defaults_loaded;
@@ -196,6 +196,7 @@ inline const Texts& texts() {
       {"turned "},
       {" ago; it must stand still for "},
       {" needs calibrate first (arm at the calibration posture)"},
+      {" lines wait for a reply already: this line was not run"},
       {" refused: alarm "},
       {" latched, send clear"},
       {"outputs off, send clear"},
