@@ -233,6 +233,23 @@ TEST(PtySerial, AnOpenPortIsExclusiveAndReleasedOnClose) {
   EXPECT_EQ(unprivileged_open_errno(pty.slave_path()), 0);
 }
 
+// A second client is refused even as root (which TIOCEXCL lets through), naming the holder;
+// once the first closes, the port is free again.
+TEST(PtySerial, ASecondClientIsRefusedNamingWhoHoldsThePort) {
+  Pty pty;
+  auto first = std::make_unique<SerialPort>(pty.slave_path());
+  try {
+    SerialPort second(pty.slave_path());
+    ADD_FAILURE() << "a second client opened the port";
+  } catch (const LinkError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("in use by PID " + std::to_string(getpid())), std::string::npos) << what;
+    EXPECT_NE(what.find(pty.slave_path()), std::string::npos) << what;
+  }
+  first.reset();
+  EXPECT_NO_THROW(SerialPort again(pty.slave_path()));
+}
+
 using PtyLink = TempDir;
 
 std::string link_target(const std::string& path) {

@@ -2,11 +2,17 @@
 #include "tendril/link/serial_port.hpp"
 
 #include <fcntl.h>
+#include <sys/file.h>
 #include <sys/ioctl.h>
+#include <sys/stat.h>
+#include <sys/sysmacros.h>
 #include <termios.h>
 #include <unistd.h>
 
 #include <cerrno>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
 
 #include "tendril/link/link_error.hpp"
 
@@ -51,7 +57,34 @@ std::string supported_list() {
   throw LinkError(LinkError::Kind::Io, "cannot open serial port " + path + ": " + why);
 }
 
+// Who holds the flock on the device open as `fd`: "PID N (command line)" from /proc/locks and
+// /proc/N/cmdline, or "" when it cannot be told.
+std::string lock_holder(int fd) {
+  struct stat st {};
+  if (fstat(fd, &st) != 0) return "";
+  std::ifstream locks("/proc/locks");
+  for (std::string line; std::getline(locks, line);) {
+    // "1: FLOCK  ADVISORY  WRITE 12345 00:05:123 0 EOF"
+    std::istringstream in(line);
+    std::string n, kind, mode, rw, dev_ino;
+    long pid = 0;
+    if (!(in >> n >> kind >> mode >> rw >> pid >> dev_ino) || kind != "FLOCK") continue;
+    unsigned maj = 0, min = 0;
+    unsigned long ino = 0;
+    if (std::sscanf(dev_ino.c_str(), "%x:%x:%lu", &maj, &min, &ino) != 3) continue;
+    if (ino != st.st_ino || maj != major(st.st_dev) || min != minor(st.st_dev)) continue;
+    std::ifstream cmd("/proc/" + std::to_string(pid) + "/cmdline");
+    std::string args((std::istreambuf_iterator<char>(cmd)), std::istreambuf_iterator<char>());
+    for (char& c : args) c = c == '\0' ? ' ' : c;
+    while (!args.empty() && args.back() == ' ') args.pop_back();
+    return "PID " + std::to_string(pid) + (args.empty() ? "" : " (" + args + ")");
+  }
+  return "";
+}
+
 // Opens `path` and configures it; closes it again on any failure. Returns the descriptor.
+// Exclusive: TIOCEXCL (which root passes) and an flock, which a second client meets whoever
+// it runs as, and which names the program holding the port.
 int open_tty(const std::string& path, const SerialOptions& options) {
   speed_t speed{};
   if (!speed_code(options.baud, speed)) {
@@ -70,6 +103,17 @@ int open_tty(const std::string& path, const SerialOptions& options) {
     ::close(fd);
     throw LinkError(LinkError::Kind::Io,
                     "cannot open serial port " + path + ": not a terminal device");
+  }
+  if (options.exclusive && flock(fd, LOCK_EX | LOCK_NB) != 0) {
+    const int err = errno;
+    const std::string holder = err == EWOULDBLOCK ? lock_holder(fd) : "";
+    ::close(fd);
+    if (err != EWOULDBLOCK) {
+      throw LinkError(LinkError::Kind::Io,
+                      "serial port " + path + ": locking it (flock) failed: " + errno_text(err));
+    }
+    throw LinkError(LinkError::Kind::Io, "cannot open serial port " + path + ": in use by " +
+                                             (holder.empty() ? "another program" : holder));
   }
   if (options.exclusive && ioctl(fd, TIOCEXCL) < 0) give_up("exclusive access (TIOCEXCL)", errno);
   termios t{};

@@ -4,9 +4,10 @@
 // simulator's pseudo-terminal (/dev/pts/N, or the symlink tendril-sim makes). Raw mode
 // (cfmakeraw) means no echo, no line editing, no CR/LF translation and no signal characters,
 // so the real-time byte 0x18 arrives as itself. The port is opened with O_NOCTTY (it never
-// becomes our controlling terminal) and made exclusive (TIOCEXCL: a second open fails with
-// EBUSY, except for root) so two programs cannot interleave their commands; the exclusive flag
-// is cleared again on close. Input and output queued before opening are discarded.
+// becomes our controlling terminal) and made exclusive so two programs cannot interleave their
+// commands: an flock, which refuses a second client whoever runs it and names the one holding
+// the port (LinkError), and TIOCEXCL (a second open fails with EBUSY, except for root), cleared
+// again on close. Input and output queued before opening are discarded.
 #pragma once
 
 #include <string>
@@ -21,7 +22,7 @@ inline constexpr int k_default_baud = 115200;
 
 struct SerialOptions {
   int baud = k_default_baud;  // bits per second; one of the standard rates (9600 ... 4000000)
-  bool exclusive = true;      // TIOCEXCL while open
+  bool exclusive = true;      // flock and TIOCEXCL while open
 };
 
 class SerialPort final : public FdStream {
