@@ -96,6 +96,13 @@ TYPED_TEST(ControllerParams, ImageRoundTripsAndEveryKindOfDamageIsTold) {
   const LoadResult<T> r = parse_params(bad, true, m, q);
   EXPECT_EQ(r.outcome, LoadOutcome::Corrupt);
   EXPECT_EQ(r.index, static_cast<u16>(ParamId::J1MaxDeg));
+  // An image cut short after its magic (the rest erased, 0xFF): its version byte was never
+  // written, so it is corrupt, not another version. Every shorter cut too.
+  for (usize kept = 1; kept < k_param_image_size; ++kept) {
+    std::memset(bad, 0xFF, sizeof bad);
+    std::memcpy(bad, img, kept);
+    EXPECT_EQ(parse_params(bad, true, m, q).outcome, LoadOutcome::Corrupt) << kept << " bytes";
+  }
   // Erased or unreadable storage: nothing stored, defaults without an alarm.
   std::memset(bad, 0xFF, sizeof bad);
   EXPECT_EQ(parse_params(bad, true, m, q).outcome, LoadOutcome::Empty);

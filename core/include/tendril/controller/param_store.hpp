@@ -12,8 +12,10 @@
 //
 // Loading tells apart storage that holds nothing (the HAL cannot read it, or it is erased to
 // all 0xFF or all 0x00: a first start, no alarm), an image of another layout version
-// (ParamsVersion) and an image that fails its magic, CRC or ranges (ParamsCorrupt). In the
-// last two cases the defaults are loaded and the controller latches the alarm.
+// (ParamsVersion: the magic and a version byte other than ours and other than the erased
+// 0xFF) and an image that fails its magic, CRC or ranges or stops before its version byte
+// (ParamsCorrupt). In the last two cases the defaults are loaded and the controller latches
+// the alarm.
 #pragma once
 
 #include "tendril/controller/params.hpp"
@@ -28,6 +30,8 @@ constexpr u8 k_param_version = 1;
 constexpr u8 k_param_magic0 = 'T';
 constexpr u8 k_param_magic1 = 'W';
 constexpr usize k_param_image_size = 4 + 4 * k_param_count + 2;
+// An erased EEPROM byte; never a layout version.
+constexpr u8 k_param_erased_version = 0xFF;
 
 // CRC-16/CCITT-FALSE of n bytes; "123456789" gives 0x29B1.
 inline u16 crc16_ccitt(const u8* data, usize n, u16 crc = 0xFFFF) {
@@ -87,8 +91,8 @@ inline void serialize_params(const Params<T>& p, u8 (&out)[k_param_image_size]) 
 enum class LoadOutcome : u8 {
   Loaded = 0,   // the stored image was valid
   Empty = 1,    // nothing stored (unreadable or erased): defaults, no alarm
-  Version = 2,  // another layout version: defaults, ParamsVersion
-  Corrupt = 3,  // bad magic, CRC or value: defaults, ParamsCorrupt
+  Version = 2,  // another layout version (not ours, not 0xFF): defaults, ParamsVersion
+  Corrupt = 3,  // bad magic, erased version byte, CRC or value: defaults, ParamsCorrupt
 };
 
 template <typename T>
@@ -113,6 +117,12 @@ inline LoadResult<T> parse_params(const u8 (&img)[k_param_image_size], bool read
   }
   if (all_ff || all_00) return r;
   if (img[0] != k_param_magic0 || img[1] != k_param_magic1) {
+    r.outcome = LoadOutcome::Corrupt;
+    return r;
+  }
+  // The version byte still erased: the header was never written whole (an image cut short,
+  // or a write interrupted after the magic), so no layout wrote it: corrupt, not a version.
+  if (img[2] == k_param_erased_version) {
     r.outcome = LoadOutcome::Corrupt;
     return r;
   }
