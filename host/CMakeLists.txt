@@ -17,6 +17,8 @@ add_custom_command(
   VERBATIM)  # keeps the ';' of the NAMES list away from the shell
 
 add_library(tendril_host
+  src/atomic_file.cpp
+  src/eeprom_file.cpp
   src/model_file.cpp
   src/analysis/gnuplot.cpp
   src/analysis/gnuplot_script.cpp

@@ -20,3 +20,7 @@ tendril_add_test(experiment_metrics_test
   SOURCES experiment_metrics_test.cpp experiment_detection_test.cpp
   LIBS tendril::experiments)
 tendril_add_test(experiment_runs_test SOURCES experiment_runs_test.cpp LIBS tendril::experiments)
+
+# The simulators' EEPROM file: the atomic write and what a start finds in the file.
+tendril_add_test(eeprom_file_test SOURCES atomic_file_test.cpp eeprom_file_test.cpp
+                 LIBS tendril::host)
