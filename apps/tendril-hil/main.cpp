@@ -64,6 +64,12 @@ int main(int argc, char** argv) {
     tendril::link::DeviceServerOptions so;
     so.tick_hz = 1000;  // the simulation advances 1 ms a tick; the firmware keeps its own time
     so.stop_also = &tendril::link::SignalStop::flag();
+    so.on_output_lost = [](tendril::u64 bytes, bool connected) {
+      std::cerr << "tendril-hil: " << bytes << " bytes of output lost: "
+                << (connected ? "the client did not read them"
+                              : "no client was connected to read them")
+                << std::endl;
+    };
     tendril::link::DeviceServer server(arm, pty, so);
     if (quiet) {
       std::cout << pty.client_path() << std::endl;

@@ -129,10 +129,11 @@ class LingxtendSimDevice : public link::Device {
         t0_us_(arm.now_us()),
         wall0_(std::chrono::steady_clock::now()) {}
 
-  void feed(const char* bytes, std::size_t n, u64 now_us) override {
+  std::size_t feed(const char* bytes, std::size_t n, u64 now_us) override {
     apply(now_us);
-    arm_.feed(bytes, n, arm_time(now_us));
+    const std::size_t took = arm_.feed(bytes, n, arm_time(now_us));
     report();
+    return took;
   }
   void tick(u64 now_us) override {
     apply(now_us);
@@ -140,6 +141,12 @@ class LingxtendSimDevice : public link::Device {
     report();
   }
   std::size_t drain(char* out, std::size_t cap) override { return arm_.drain(out, cap); }
+  bool urgent(char byte) const override { return arm_.urgent(byte); }
+  void feed_urgent(char byte, u64 now_us) override {
+    apply(now_us);
+    arm_.feed_urgent(byte, arm_time(now_us));
+    report();
+  }
 
  private:
   void apply(u64 now_us) {
@@ -239,6 +246,12 @@ int run_lingxtend(const LingxtendSimArgs& a) {
     link::DeviceServerOptions so;
     so.tick_hz = a.tick_hz;
     so.stop_also = &link::SignalStop::flag();
+    so.on_output_lost = [](u64 bytes, bool connected) {
+      std::cerr << "tendril-sim: " << bytes << " bytes of output lost: "
+                << (connected ? "the client did not read them"
+                              : "no client was connected to read them")
+                << std::endl;
+    };
     link::DeviceServer server(device, pty, so);
     if (a.quiet) {
       std::cout << pty.client_path() << "\n";

@@ -140,6 +140,12 @@ int main(int argc, char** argv) {
     tendril::link::DeviceServerOptions so;
     so.tick_hz = tick_hz;
     so.stop_also = &tendril::link::SignalStop::flag();
+    so.on_output_lost = [](tendril::u64 bytes, bool connected) {
+      std::cerr << "tendril-sim: " << bytes << " bytes of output lost: "
+                << (connected ? "the client did not read them"
+                              : "no client was connected to read them")
+                << std::endl;
+    };
     tendril::link::DeviceServer server(*arm, pty, so);
     if (quiet) {
       std::cout << pty.client_path() << std::endl;
@@ -154,7 +160,8 @@ int main(int argc, char** argv) {
     const auto st = server.stats();
     if (!quiet) {
       std::cerr << "tendril-sim: stopped after " << st.now_us / 1000000.0 << " s, " << st.ticks
-                << " ticks, " << st.overruns << " late" << std::endl;
+                << " ticks, " << st.overruns << " late; " << st.bytes_discarded
+                << " bytes of output discarded with no client connected" << std::endl;
     }
     return 0;
   } catch (const tendril::link::LinkError& e) {

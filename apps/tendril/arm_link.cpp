@@ -82,7 +82,7 @@ struct ArmLink::Stream : link::ByteStream {
     const auto deadline = SteadyClock::now() + timeout;
     while (true) {
       catch_up();
-      if (arm.has_output()) return arm.drain(static_cast<char*>(buf), cap);
+      if (arm.has_output()) return fast.read(buf, cap, link::Nanoseconds::zero());
       const auto now = SteadyClock::now();
       if (now >= deadline) return 0;
       // Output appears at control cycles; a few milliseconds of latency is invisible.

@@ -20,3 +20,11 @@ tendril_add_test(tendril_lingxtend_e2e_test
 target_compile_definitions(tendril_lingxtend_e2e_test PRIVATE
   TENDRIL_SIM="$<TARGET_FILE:tendril-sim>")
 add_dependencies(tendril_lingxtend_e2e_test tendril-sim)
+
+# A client that pipelines thousands of requests and reads late gets every reply.
+tendril_add_test(tendril_pipeline_e2e_test
+  SOURCES pipeline_e2e_test.cpp sim_process.cpp
+  LIBS tendril::host)
+target_compile_definitions(tendril_pipeline_e2e_test PRIVATE
+  TENDRIL_SIM="$<TARGET_FILE:tendril-sim>")
+add_dependencies(tendril_pipeline_e2e_test tendril-sim)

@@ -29,13 +29,14 @@ bool reap(pid_t pid, double seconds) {
 
 }  // namespace
 
-SimProcess::SimProcess(const std::vector<std::string>& args) {
+SimProcess::SimProcess(const std::vector<std::string>& args, SimProcessOptions options) {
   int out[2];
-  if (pipe(out) != 0) {
+  int err_pipe[2] = {-1, -1};
+  if (pipe(out) != 0 || (options.capture_stderr && pipe(err_pipe) != 0)) {
     ADD_FAILURE() << "pipe() failed";
     return;
   }
-  std::vector<std::string> argv_s = {TENDRIL_SIM, "--quiet"};
+  std::vector<std::string> argv_s = {options.program, "--quiet"};
   argv_s.insert(argv_s.end(), args.begin(), args.end());
   std::vector<char*> argv;
   for (std::string& a : argv_s) argv.push_back(a.data());
@@ -49,11 +50,21 @@ SimProcess::SimProcess(const std::vector<std::string>& args) {
     dup2(out[1], STDOUT_FILENO);
     close(out[0]);
     close(out[1]);
+    if (err_pipe[1] >= 0) {
+      dup2(err_pipe[1], STDERR_FILENO);
+      close(err_pipe[0]);
+      close(err_pipe[1]);
+    }
     execv(argv[0], argv.data());
     _exit(127);
   }
   close(out[1]);
   out_fd_ = out[0];
+  if (err_pipe[1] >= 0) {
+    close(err_pipe[1]);
+    err_fd_ = err_pipe[0];
+    fcntl(err_fd_, F_SETFL, fcntl(err_fd_, F_GETFL) | O_NONBLOCK);
+  }
   if (pid_ < 0) {
     ADD_FAILURE() << "fork() failed";
     return;
@@ -71,7 +82,8 @@ SimProcess::SimProcess(const std::vector<std::string>& args) {
   }
   const std::size_t nl = line.find('\n');
   if (nl == std::string::npos) {
-    ADD_FAILURE() << "tendril-sim printed no pty path (got '" << line << "')";
+    ADD_FAILURE() << options.program << " printed no pty path (got '" << line << "')"
+                  << (err_fd_ >= 0 ? "; stderr: " + err() : std::string());
     return;
   }
   port_ = line.substr(0, nl);
@@ -85,6 +97,23 @@ bool SimProcess::running() {
   return false;
 }
 
+void SimProcess::crash() {
+  if (pid_ <= 0) return;
+  kill(pid_, SIGKILL);
+  reap(pid_, 10.0);
+  pid_ = -1;
+}
+
+std::string SimProcess::err() {
+  char buf[4096];
+  while (err_fd_ >= 0) {
+    const ssize_t n = read(err_fd_, buf, sizeof buf);
+    if (n <= 0) break;
+    err_.append(buf, static_cast<std::size_t>(n));
+  }
+  return err_;
+}
+
 SimProcess::~SimProcess() {
   if (pid_ > 0) {
     kill(pid_, SIGTERM);
@@ -94,6 +123,7 @@ SimProcess::~SimProcess() {
     }
   }
   if (out_fd_ >= 0) close(out_fd_);
+  if (err_fd_ >= 0) close(err_fd_);
 }
 
 }  // namespace tendril::e2e

@@ -36,9 +36,10 @@ class Recorder : public Device {
   std::function<void(u64 tick_index)> on_tick;
   std::atomic<u64> tick_count{0};
 
-  void feed(const char* bytes, std::size_t n, u64 now_us) override {
+  std::size_t feed(const char* bytes, std::size_t n, u64 now_us) override {
     fed.emplace_back(now_us, std::string(bytes, n));
     log.push_back("feed " + std::string(bytes, n));
+    return n;
   }
   void tick(u64 now_us) override {
     log.push_back("tick " + std::to_string(ticks.size()));
@@ -132,7 +133,7 @@ TEST(DeviceServer, OutputGoesOutOnlyWhileAClientIsThere) {
             (std::vector<std::pair<bool, u64>>{{true, 0}, {false, 10000}, {true, 20000}}));
 }
 
-TEST(DeviceServer, OutputForASlowClientIsHeldUpToALimitThenDropped) {
+TEST(DeviceServer, OutputForASlowClientWaitsInTheDeviceAndNoneIsDropped) {
   Recorder dev;
   dev.per_tick = std::string(100, 'y');
   ScriptStream s;
@@ -145,12 +146,130 @@ TEST(DeviceServer, OutputForASlowClientIsHeldUpToALimitThenDropped) {
   DeviceServer server(dev, s,
                       {.tick_hz = 1000, .fast = true, .max_ticks = 1000, .max_pending = 4096});
   server.run();
-  // 40 whole chunks fit in 4096 bytes and go out once the client reads; the rest of the 501
-  // chunks were dropped whole.
-  EXPECT_EQ(s.written, std::string(4000, 'y'));
+  // 4096 bytes waited in the server, the rest in the device; all of the 501 chunks go out.
+  EXPECT_EQ(s.written, std::string(50100, 'y'));
   const DeviceServerStats st = server.stats();
-  EXPECT_EQ(st.bytes_out, 4000u);
-  EXPECT_EQ(st.bytes_discarded, 50100u - 4000u);
+  EXPECT_EQ(st.bytes_out, 50100u);
+  EXPECT_EQ(st.bytes_discarded, 0u);
+  EXPECT_EQ(st.bytes_dropped, 0u);
+}
+
+// Answers every byte with a numbered 100-byte line, and takes input only while it holds less
+// than `capacity` bytes of output: a device with a reply buffer.
+class Echo : public Device {
+ public:
+  std::size_t capacity = 1000;
+  u64 answered = 0;
+  u64 dropped = 0;
+  std::function<void(u64 tick_index)> on_tick;
+
+  std::size_t feed(const char*, std::size_t n, u64) override {
+    std::size_t took = 0;
+    for (; took < n && out_.size() < capacity; ++took) {
+      std::string line = "reply " + std::to_string(answered++);
+      line.resize(99, '.');
+      out_ += line + "\n";
+    }
+    return took;
+  }
+  void tick(u64) override {
+    if (on_tick) on_tick(ticks_);
+    ++ticks_;
+  }
+  std::size_t drain(char* out, std::size_t cap) override {
+    const std::size_t n = std::min(cap, out_.size());
+    out_.copy(out, n);
+    out_.erase(0, n);
+    return n;
+  }
+  u64 output_dropped() const override { return dropped; }
+  bool urgent(char byte) const override { return byte == '!'; }
+  void feed_urgent(char byte, u64) override { urgent_seen += byte; }
+  std::string urgent_seen;  // urgent bytes taken ahead of held input
+
+ private:
+  std::string out_;
+  u64 ticks_ = 0;
+};
+
+TEST(DeviceServer, InputWaitsWhileTheDeviceCannotTakeItAndEveryReplyArrives) {
+  Echo dev;
+  ScriptStream s;
+  for (int i = 0; i < 30; ++i) s.add(std::string(100, '?'));  // 3000 requests, pipelined
+  s.accept = 0;                                                // the client reads nothing ...
+  std::size_t unread_while_stalled = 0;
+  u64 waits_while_stalled = 0;
+  DeviceServer server(
+      dev, s,
+      {.tick_hz = 1000, .fast = true, .max_ticks = 400, .max_pending = 4096, .max_held = 512});
+  dev.on_tick = [&](u64 k) {
+    if (k != 200) return;
+    unread_while_stalled = s.unread_chunks();
+    waits_while_stalled = server.stats().input_waits;
+    s.accept = SIZE_MAX;  // ... until tick 200
+  };
+  server.run();
+  // While nothing was read, the server stopped reading: most of the input was still unread
+  // (4096 bytes of replies wait in the server, 1000 in the device: 51 requests answered, and
+  // 512 bytes of requests read on and held).
+  EXPECT_GE(unread_while_stalled, 20u);
+  EXPECT_GT(waits_while_stalled, 0u);
+  // Then every request got its reply, in order.
+  EXPECT_EQ(s.unread_chunks(), 0u);
+  EXPECT_EQ(dev.answered, 3000u);
+  ASSERT_EQ(s.written.size(), 3000u * 100u);
+  for (u64 i = 0; i < 3000; ++i) {
+    const std::string head = "reply " + std::to_string(i) + ".";
+    ASSERT_EQ(s.written.compare(i * 100, head.size(), head), 0) << "reply " << i;
+  }
+  EXPECT_EQ(server.stats().bytes_discarded, 0u);
+  EXPECT_EQ(server.stats().bytes_in, 3000u);
+}
+
+TEST(DeviceServer, UrgentBytesPassInputHeldBack) {
+  Echo dev;
+  ScriptStream s;
+  for (int i = 0; i < 5; ++i) s.add(std::string(100, '?'));
+  s.add("!");   // the emergency stop, behind 500 requests
+  s.accept = 0;  // the client reads nothing
+  DeviceServer server(dev, s,
+                      {.tick_hz = 1000, .fast = true, .max_ticks = 100, .max_pending = 4096});
+  server.run();
+  EXPECT_LT(dev.answered, 500u) << "the requests are held back";
+  EXPECT_EQ(dev.urgent_seen, "!") << "the urgent byte is not";
+  EXPECT_EQ(server.stats().urgent_bytes, 1u);
+}
+
+TEST(DeviceServer, LostOutputIsTold) {
+  // Discarded while no client was there: told once, when one connects.
+  Recorder dev;
+  dev.per_tick = "x";
+  ScriptStream s;
+  s.peer = false;
+  std::vector<std::pair<u64, bool>> told;
+  dev.on_tick = [&](u64 k) {
+    if (k == 9) s.peer = true;
+  };
+  DeviceServerOptions o{.tick_hz = 1000, .fast = true, .max_ticks = 20};
+  o.on_output_lost = [&](u64 bytes, bool connected) { told.emplace_back(bytes, connected); };
+  DeviceServer server(dev, s, o);
+  server.run();
+  EXPECT_EQ(told, (std::vector<std::pair<u64, bool>>{{10, false}}));
+  EXPECT_EQ(server.stats().bytes_discarded, 10u);
+  EXPECT_EQ(s.written, std::string(10, 'x'));
+
+  // Dropped by the device while a client was connected: told the tick it happens.
+  Echo echo;
+  ScriptStream s2;
+  told.clear();
+  DeviceServerOptions o2{.tick_hz = 1000, .fast = true, .max_ticks = 5};
+  o2.on_output_lost = o.on_output_lost;
+  echo.dropped = 7;  // before the server existed: nobody to tell
+  DeviceServer server2(echo, s2, o2);
+  echo.dropped = 107;
+  server2.run();
+  EXPECT_EQ(told, (std::vector<std::pair<u64, bool>>{{100, true}}));
+  EXPECT_EQ(server2.stats().bytes_dropped, 100u);
 }
 
 TEST(DeviceServer, RealTimeModeCountsTicksOnDeadlines) {

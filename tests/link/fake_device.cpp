@@ -17,7 +17,7 @@ const char* const k_status_marker = "<status>";
 
 }  // namespace
 
-void FakeDevice::feed(const char* bytes, std::size_t n, u64) {
+std::size_t FakeDevice::feed(const char* bytes, std::size_t n, u64) {
   for (std::size_t i = 0; i < n; ++i) {
     const char c = bytes[i];
     if (c == '?') {
@@ -38,6 +38,7 @@ void FakeDevice::feed(const char* bytes, std::size_t n, u64) {
       input_ += c;
     }
   }
+  return n;
 }
 
 void FakeDevice::tick(u64 now_us) {

@@ -34,7 +34,7 @@ namespace tendril::link::test {
 
 class FakeDevice : public Device {
  public:
-  void feed(const char* bytes, std::size_t n, u64 now_us) override;
+  std::size_t feed(const char* bytes, std::size_t n, u64 now_us) override;
   void tick(u64 now_us) override;
   std::size_t drain(char* out, std::size_t cap) override;
   void connection_changed(bool connected, u64 now_us) override;

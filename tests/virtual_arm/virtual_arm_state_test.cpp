@@ -6,6 +6,7 @@
 #include <string>
 
 #include "arm_session.hpp"
+#include "tendril/sim/virtual_arm.hpp"
 
 namespace tendril::sim {
 namespace {
@@ -144,6 +145,57 @@ TEST(VirtualArmState, ParametersSurviveAControllerRestart) {
   EXPECT_TRUE(seen);
   EXPECT_DOUBLE_EQ(s.controller().params()[controller::ParamId::CollisionV], 6.0);
   EXPECT_DOUBLE_EQ(s.controller().params()[controller::ParamId::Pid1Kp], 20.0);  // default
+}
+
+// A reader that does not take the output: once the reply buffer is full the arm takes no more
+// input and pushes no reports (they wait); nothing is dropped, and once the output is taken
+// the rest of the input is answered.
+TEST(VirtualArmState, AFullReplyBufferHoldsInputBackAndDropsNothing) {
+  VirtualArmOptions o;
+  o.calibrated = true;
+  o.output_capacity = 4096;
+  VirtualArm arm(o);
+  arm.take_output();
+  const std::string queries(500, '?');
+  const std::size_t took = arm.feed(queries.data(), queries.size(), arm.now_us());
+  EXPECT_GT(took, 0u);
+  EXPECT_LT(took, queries.size()) << "input held back";
+  EXPECT_TRUE(arm.output_full());
+  const std::size_t held = arm.pending_output().size();
+  arm.send_line("report 100");  // typed in-process: taken whatever the buffer holds
+  arm.run_for(0.5);             // 50 reports due
+  EXPECT_EQ(arm.feed(queries.data() + took, queries.size() - took, arm.now_us()), 0u);
+  EXPECT_LE(arm.pending_output().size(), held + 64) << "no reports while full (only `ok`)";
+  std::string out = arm.take_output();
+  std::size_t fed = took;
+  while (fed < queries.size()) {
+    fed += arm.feed(queries.data() + fed, queries.size() - fed, arm.now_us());
+    out += arm.take_output();
+  }
+  arm.send_line("report 0");
+  out += arm.take_output();
+  std::size_t statuses = 0;
+  for (std::size_t at = 0; (at = out.find("status ", at)) != std::string::npos; ++at) ++statuses;
+  EXPECT_EQ(statuses, queries.size()) << "every query answered once";
+}
+
+// The emergency stop does not wait behind a reply buffer nobody reads.
+TEST(VirtualArmState, TheEmergencyStopActsWhileTheReplyBufferIsFull) {
+  VirtualArmOptions o;
+  o.calibrated = true;
+  o.output_capacity = 1024;
+  VirtualArm arm(o);
+  arm.send_line("jog 1 + 50");
+  arm.run_for(0.1);
+  const std::string queries(100, '?');
+  arm.feed(queries.data(), queries.size(), arm.now_us());
+  ASSERT_TRUE(arm.output_full());
+  EXPECT_EQ(arm.feed("\x18", 1, arm.now_us()), 0u) << "held back like any other byte";
+  ASSERT_TRUE(arm.urgent('\x18'));
+  EXPECT_FALSE(arm.urgent('?')) << "a status query needs room for its reply";
+  arm.feed_urgent('\x18', arm.now_us());
+  EXPECT_EQ(arm.controller().state(), protocol::State::Alarm);
+  EXPECT_EQ(arm.controller().status().fault, Status::EmergencyStop);
 }
 
 }  // namespace

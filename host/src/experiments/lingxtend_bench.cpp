@@ -16,7 +16,6 @@ sim::VirtualLingxtendOptions bench_options(double loop_hz, std::uint32_t sync_us
   o.sync_period_us = sync_us;
   o.bus_path = sim::LxBusPath::Simulated;
   o.calibrated = true;
-  o.max_output = 1 << 16;
   return o;
 }
 

@@ -39,7 +39,10 @@ void add(std::atomic<u64>& a, u64 v) {
 }  // namespace
 
 DeviceServer::DeviceServer(Device& device, ByteStream& stream, DeviceServerOptions options)
-    : device_(device), stream_(stream), options_(std::move(options)) {
+    : device_(device),
+      stream_(stream),
+      options_(std::move(options)),
+      dropped_told_(device.output_dropped()) {
   if (options_.tick_hz == 0 || options_.tick_hz > 1000000) {
     throw LinkError(LinkError::Kind::Refused, Status::InvalidArgument,
                     "device server on " + stream_.name() + ": tick rate " +
@@ -60,6 +63,9 @@ DeviceServerStats DeviceServer::stats() const {
   s.bytes_in = bytes_in_.load();
   s.bytes_out = bytes_out_.load();
   s.bytes_discarded = bytes_discarded_.load();
+  s.bytes_dropped = bytes_dropped_.load();
+  s.input_waits = input_waits_.load();
+  s.urgent_bytes = urgent_.load();
   s.connects = connects_.load();
   s.disconnects = disconnects_.load();
   s.connected = connected_now_.load();
@@ -78,11 +84,13 @@ void DeviceServer::run() {
   connected_ = false;
   connected_now_.store(false);
   pending_.clear();
+  input_.clear();
   if (options_.fast) {
     run_fast();
   } else {
     run_real_time();
   }
+  report_discarded();
 }
 
 void DeviceServer::update_connection(u64 now_us) {
@@ -90,15 +98,52 @@ void DeviceServer::update_connection(u64 now_us) {
   if (now == connected_) return;
   connected_ = now;
   connected_now_.store(now);
-  pending_.clear();  // neither a new client nor nobody wants the old output
+  // Neither a new client nor nobody wants the old output; the requests of a client that has
+  // gone are not answered.
+  add(bytes_discarded_, pending_.size());
+  pending_.clear();
+  input_.clear();
   add(now ? connects_ : disconnects_, 1);
   device_.connection_changed(now, now_us);
+  if (now) report_discarded();
+}
+
+void DeviceServer::report_discarded() {
+  const u64 d = bytes_discarded_.load();
+  if (d > discard_told_ && options_.on_output_lost) options_.on_output_lost(d - discard_told_, false);
+  discard_told_ = d;
 }
 
 void DeviceServer::feed(const char* bytes, std::size_t n, u64 now_us) {
-  add(bytes_in_, n);
-  device_.feed(bytes, n, now_us);
-  flush_output();  // answers to real-time bytes go out at once, not at the next tick
+  input_.append(bytes, n);
+  if (!offer_input(now_us)) add(input_waits_, 1);
+}
+
+bool DeviceServer::offer_input(u64 now_us) {
+  while (!input_.empty()) {
+    const std::size_t took = std::min(device_.feed(input_.data(), input_.size(), now_us),
+                                      input_.size());
+    add(bytes_in_, took);
+    input_.erase(0, took);
+    // Answers to real-time bytes go out at once, not at the next tick; draining the device
+    // also makes room for the rest of the input.
+    const bool drained = flush_output();
+    if (took == 0 && !drained) break;
+  }
+  return input_.empty();
+}
+
+void DeviceServer::hold(const char* bytes, std::size_t n, u64 now_us) {
+  for (std::size_t i = 0; i < n; ++i) {
+    if (device_.urgent(bytes[i])) {
+      device_.feed_urgent(bytes[i], now_us);
+      add(bytes_in_, 1);
+      add(urgent_, 1);
+    } else {
+      input_.push_back(bytes[i]);
+    }
+  }
+  flush_output();
 }
 
 void DeviceServer::do_tick(u64 tick_index) {
@@ -107,21 +152,38 @@ void DeviceServer::do_tick(u64 tick_index) {
   now_us_.store(t_us);
   add(ticks_, 1);
   flush_output();
+  const u64 dropped = device_.output_dropped();
+  if (dropped > dropped_told_) {
+    add(bytes_dropped_, dropped - dropped_told_);
+    if (options_.on_output_lost) options_.on_output_lost(dropped - dropped_told_, connected_);
+    dropped_told_ = dropped;
+  }
 }
 
-void DeviceServer::flush_output() {
+bool DeviceServer::flush_output() {
   char buf[1024];
-  while (const std::size_t n = device_.drain(buf, sizeof buf)) {
-    if (!connected_ || pending_.size() + n > options_.max_pending) {
-      add(bytes_discarded_, n);  // whole chunks, so lines already queued stay intact
-    } else {
-      pending_.append(buf, n);
+  bool drained = false;
+  if (!connected_) {
+    while (const std::size_t n = device_.drain(buf, sizeof buf)) {
+      add(bytes_discarded_, n);
+      drained = true;
     }
+    return drained;
   }
-  if (!connected_ || pending_.empty()) return;
+  // Up to max_pending bytes wait here for the client; the rest waits in the device, which
+  // takes no more input once its own buffer is full (back-pressure, never a silent drop).
+  while (pending_.size() < options_.max_pending) {
+    const std::size_t room = std::min(sizeof buf, options_.max_pending - pending_.size());
+    const std::size_t n = device_.drain(buf, room);
+    if (n == 0) break;
+    pending_.append(buf, n);
+    drained = true;
+  }
+  if (pending_.empty()) return drained;
   const std::size_t w = stream_.try_write(pending_.data(), pending_.size());
   add(bytes_out_, w);
   pending_.erase(0, w);
+  return drained;
 }
 
 void DeviceServer::run_fast() {
@@ -131,8 +193,18 @@ void DeviceServer::run_fast() {
     const u64 t_us = tick_time_ns(k) / 1000;
     update_connection(t_us);
     if (connected_) {
-      // Whatever has arrived, then the tick; bounded so a flood cannot stall time.
+      // Whatever has arrived, then the tick; bounded so a flood cannot stall time. Nothing
+      // new is read while the device has not taken what came before.
       for (int i = 0; i < 64; ++i) {
+        if (!offer_input(t_us)) {
+          // Held back: read on for the urgent bytes only, up to max_held.
+          if (input_.size() >= options_.max_held) break;
+          const std::size_t room = std::min(sizeof buf, options_.max_held - input_.size());
+          const std::size_t n = stream_.read(buf, room, Nanoseconds::zero());
+          if (n == 0) break;
+          hold(buf, n, t_us);
+          continue;
+        }
         const std::size_t n = stream_.read(buf, sizeof buf, Nanoseconds::zero());
         if (n == 0) break;
         feed(buf, n, t_us);
@@ -156,14 +228,27 @@ void DeviceServer::run_real_time() {
     u64 now = monotonic_ns();
     do {
       update_connection((now - t0) / 1000);
-      if (connected_) {
-        const u64 wait = now < deadline ? deadline - now : 0;
+      // Stamped when read, but never after the tick that follows: the device's clock must
+      // not run backwards between a feed and a tick, however late the loop is.
+      const auto stamp = [&] {
+        return std::min((monotonic_ns() - t0) / 1000, tick_time_ns(k) / 1000);
+      };
+      const u64 wait = now < deadline ? deadline - now : 0;
+      if (connected_ && !input_.empty() && !offer_input(stamp())) {
+        // The device's output is full: read on only for the urgent bytes, up to max_held;
+        // the rest waits here and then in the kernel until the ticks have drained it.
+        if (input_.size() < options_.max_held) {
+          const std::size_t room = std::min(sizeof buf, options_.max_held - input_.size());
+          const std::size_t n =
+              stream_.read(buf, room, Nanoseconds(static_cast<long long>(wait)));
+          if (n > 0) hold(buf, n, stamp());
+        } else if (now < deadline) {
+          sleep_until_ns(deadline);
+        }
+      } else if (connected_) {
         const std::size_t n =
             stream_.read(buf, sizeof buf, Nanoseconds(static_cast<long long>(wait)));
-        // Stamped when read, but never after the tick that follows: the device's clock must
-        // not run backwards between a feed and a tick, however late the loop is.
-        const u64 read_us = (monotonic_ns() - t0) / 1000;
-        if (n > 0) feed(buf, n, std::min(read_us, tick_time_ns(k) / 1000));
+        if (n > 0) feed(buf, n, stamp());
       } else if (now < deadline) {
         sleep_until_ns(deadline);  // nobody to listen to; the device still runs
       }

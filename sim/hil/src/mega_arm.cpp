@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "pins.hpp"
+#include "tendril/protocol/line_reader.hpp"
 
 namespace tendril::hil {
 
@@ -143,25 +144,50 @@ bool MegaArm::wait_eeprom(double limit_s) {
   return !eeprom_writing();
 }
 
-void MegaArm::feed(const char* bytes, std::size_t n, u64 now_us) {
+std::size_t MegaArm::feed(const char* bytes, std::size_t n, u64 now_us) {
   advance_to_us(now_us);
-  board_->uart_input(std::span<const u8>(reinterpret_cast<const u8*>(bytes), n));
+  const std::size_t queued = board_->uart_input_pending();
+  if (queued >= k_input_room || out_.size() >= options_.output_capacity) return 0;
+  const std::size_t took = std::min(n, k_input_room - queued);
+  board_->uart_input(std::span<const u8>(reinterpret_cast<const u8*>(bytes), took));
+  return took;
+}
+
+bool MegaArm::urgent(char byte) const {
+  return protocol::is_silent_realtime(static_cast<u8>(byte));
+}
+
+void MegaArm::feed_urgent(char byte, u64 now_us) {
+  advance_to_us(now_us);
+  const u8 b = static_cast<u8>(byte);
+  board_->uart_input(std::span<const u8>(&b, 1));
 }
 
 std::size_t MegaArm::drain(char* out, std::size_t cap) {
-  out_ += board_->take_uart_output();
+  collect_output();
   const std::size_t n = std::min(cap, out_.size());
   std::memcpy(out, out_.data(), n);
   out_.erase(0, n);
   return n;
 }
 
+void MegaArm::collect_output() {
+  out_ += board_->take_uart_output();
+  if (out_.size() <= options_.max_output) return;
+  const std::size_t nl = out_.find('\n', out_.size() - options_.max_output / 2);
+  const std::size_t cut = nl == std::string::npos ? out_.size() : nl + 1;
+  out_.erase(0, cut);
+  dropped_ += cut;
+}
+
 void MegaArm::advance_to_us(u64 us) {
   if (us * 16 > board_->cycle()) board_->run_until(us * 16);
+  collect_output();
 }
 
 void MegaArm::run_for(double seconds) {
   board_->run_for_s(seconds);
+  collect_output();
 }
 
 void MegaArm::send(const std::string& bytes) {

@@ -7,6 +7,7 @@
 #include <thread>
 
 #include "tendril/can/slcan_bus.hpp"
+#include "tendril/protocol/line_reader.hpp"
 #include "tendril/canopen/cia402.hpp"
 #include "tendril/sim/lingxtend/slcan_adapter.hpp"
 
@@ -31,15 +32,7 @@ std::array<lingxtend::ServoParams, 6> VirtualLingxtendOptions::default_servos() 
   return p;
 }
 
-void VirtualLingxtend::Sink::write(const char* s, usize n) {
-  arm->out_.append(s, n);
-  if (arm->out_.size() > arm->options_.max_output) {
-    // Nobody is reading: keep the newest output, from a line start.
-    const std::size_t cut = arm->out_.size() - arm->options_.max_output / 2;
-    const std::size_t nl = arm->out_.find('\n', cut);
-    arm->out_.erase(0, nl == std::string::npos ? arm->out_.size() : nl + 1);
-  }
-}
+void VirtualLingxtend::Sink::write(const char* s, usize n) { arm->out_.append(s, n); }
 
 VirtualLingxtend::VirtualLingxtend(VirtualLingxtendOptions options) : options_(std::move(options)) {
   std::array<lingxtend::ServoParams, 6> servos = options_.servos;
@@ -153,14 +146,30 @@ VirtualLingxtend::~VirtualLingxtend() {
   adapter_.reset();
 }
 
-void VirtualLingxtend::feed(const char* bytes, std::size_t n, u64 now_us) {
+std::size_t VirtualLingxtend::feed(const char* bytes, std::size_t n, u64 now_us) {
   advance_to(now_us);
-  session_->receive(reinterpret_cast<const u8*>(bytes), n, wrap_us(now_us_));
+  const u32 t = wrap_us(now_us_);
+  std::size_t took = 0;
+  while (took < n && !output_full()) {
+    session_->receive(static_cast<u8>(bytes[took]), t);
+    ++took;
+  }
+  return took;
+}
+
+bool VirtualLingxtend::urgent(char byte) const {
+  return protocol::is_silent_realtime(static_cast<u8>(byte));
+}
+
+void VirtualLingxtend::feed_urgent(char byte, u64 now_us) {
+  advance_to(now_us);
+  session_->receive(static_cast<u8>(byte), wrap_us(now_us_));
 }
 
 void VirtualLingxtend::send_line(const std::string& line) {
   const std::string text = line + "\n";
-  feed(text.data(), text.size(), now_us_);
+  advance_to(now_us_);
+  session_->receive(reinterpret_cast<const u8*>(text.data()), text.size(), wrap_us(now_us_));
 }
 
 std::size_t VirtualLingxtend::drain(char* out, std::size_t cap) {
@@ -207,7 +216,7 @@ void VirtualLingxtend::cycle() {
     next_base_us_ = now_us_ + std::max<u32>(1, options_.base_update_us);
   }
   controller_->step(t);
-  session_->tick(t);
+  if (!output_full()) session_->tick(t);  // reports and events wait while the buffer is full
   if (on_cycle_) {
     on_cycle_(LxCycleView{now_us_, *controller_,
                           options_.bus_path == LxBusPath::Simulated ? sim_bus_.get() : nullptr,

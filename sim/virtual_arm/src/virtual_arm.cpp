@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <stdexcept>
 
+#include "tendril/protocol/line_reader.hpp"
+
 namespace tendril::sim {
 
 namespace {
@@ -11,15 +13,7 @@ namespace {
 u32 wrap_us(u64 t_us) { return static_cast<u32>(t_us & 0xffffffffu); }
 }  // namespace
 
-void VirtualArm::Sink::write(const char* s, usize n) {
-  arm->out_.append(s, n);
-  if (arm->out_.size() > arm->options_.max_output) {
-    // Nobody is reading: keep the newest output, from a line start.
-    const std::size_t cut = arm->out_.size() - arm->options_.max_output / 2;
-    const std::size_t nl = arm->out_.find('\n', cut);
-    arm->out_.erase(0, nl == std::string::npos ? arm->out_.size() : nl + 1);
-  }
-}
+void VirtualArm::Sink::write(const char* s, usize n) { arm->out_.append(s, n); }
 
 VirtualArm::VirtualArm(VirtualArmOptions options)
     : options_(std::move(options)), hal_(options_.plant) {
@@ -54,16 +48,36 @@ void VirtualArm::restart_controller() {
   boot();
 }
 
-void VirtualArm::feed(const char* bytes, std::size_t n, u64 now_us) {
+std::size_t VirtualArm::feed(const char* bytes, std::size_t n, u64 now_us) {
+  advance_to(now_us);
+  if (n == 0 || output_full()) return 0;
+  const u32 t = wrap_us(now_us_);
+  controller_->link_activity(t);
+  std::size_t took = 0;
+  while (took < n && !output_full()) {
+    session_->receive(static_cast<u8>(bytes[took]), t);
+    ++took;
+  }
+  return took;
+}
+
+bool VirtualArm::urgent(char byte) const {
+  return protocol::is_silent_realtime(static_cast<u8>(byte));
+}
+
+void VirtualArm::feed_urgent(char byte, u64 now_us) {
   advance_to(now_us);
   const u32 t = wrap_us(now_us_);
   controller_->link_activity(t);
-  session_->receive(reinterpret_cast<const u8*>(bytes), n, t);
+  session_->receive(static_cast<u8>(byte), t);
 }
 
 void VirtualArm::send_line(const std::string& line) {
   const std::string text = line + "\n";
-  feed(text.data(), text.size(), now_us_);
+  advance_to(now_us_);
+  const u32 t = wrap_us(now_us_);
+  controller_->link_activity(t);
+  session_->receive(reinterpret_cast<const u8*>(text.data()), text.size(), t);
 }
 
 std::size_t VirtualArm::drain(char* out, std::size_t cap) {
@@ -76,7 +90,8 @@ std::size_t VirtualArm::drain(char* out, std::size_t cap) {
 void VirtualArm::cycle() {
   const u32 t = wrap_us(now_us_);
   controller_->step(t);
-  session_->tick(t);
+  // Reports and events wait while the reply buffer is full, as on the board.
+  if (!output_full()) session_->tick(t);
   if (on_cycle_) on_cycle_(CycleView{now_us_, *controller_, hal_.plant()});
   next_cycle_us_ = now_us_ + std::max<u32>(1, controller_->loop_period_us());
 }

@@ -30,6 +30,12 @@ inline bool is_realtime(u8 b) {
          b == static_cast<u8>(Realtime::Resume) || b == static_cast<u8>(Realtime::EmergencyStop);
 }
 
+// True for the real-time bytes that need no reply (all but the status query): a link may pass
+// them ahead of bytes it holds back, since they are taken out of the stream wherever they are.
+inline bool is_silent_realtime(u8 b) {
+  return is_realtime(b) && b != static_cast<u8>(Realtime::StatusQuery);
+}
+
 // What one pushed byte produced.
 enum class ReaderEvent : u8 {
   None = 0,      // nothing yet (a character stored, or an empty or blank line dropped)

@@ -6,9 +6,14 @@
 // output appears or the read's timeout has passed in simulated time. So a move that takes the
 // arm 3 s completes in the fraction of a second the simulation needs.
 //
+// Bytes the device does not take at once (its reply buffer is full, or its input queue) wait
+// in the stream, as in a pty's kernel buffer, and are offered again as reads drain output and
+// run the device; urgent bytes (the emergency stop) pass them, as through DeviceServer.
+//
 // Sim is any link::Device that also tells its time and whether output waits:
-//   void feed(const char*, std::size_t, u64 now_us);  void tick(u64 now_us);  // runs up to now_us
+//   std::size_t feed(const char*, std::size_t, u64 now_us);  void tick(u64 now_us);
 //   std::size_t drain(char*, std::size_t);  u64 now_us() const;  bool has_output() const;
+//   bool urgent(char) const;  void feed_urgent(char, u64 now_us);
 #pragma once
 
 #include <algorithm>
@@ -39,23 +44,44 @@ class SimulatedTimeStream : public ByteStream {
   void write_all(const void* data, std::size_t n, Nanoseconds) override { write_some(data, n); }
   std::size_t write_some(const void* data, std::size_t n) override {
     check_open();
-    sim_.feed(static_cast<const char*>(data), n, sim_.now_us());
+    held_.append(static_cast<const char*>(data), n);
+    offer();
+    // What the device did not take waits, but not its urgent bytes.
+    std::size_t kept = 0;
+    for (std::size_t i = 0; i < held_.size(); ++i) {
+      if (sim_.urgent(held_[i])) {
+        sim_.feed_urgent(held_[i], sim_.now_us());
+      } else {
+        held_[kept++] = held_[i];
+      }
+    }
+    held_.resize(kept);
     return n;
   }
   std::size_t read_some(void* buf, std::size_t cap, Nanoseconds timeout) override {
     check_open();
     const u64 wait_us = timeout.count() > 0 ? static_cast<u64>(timeout.count()) / 1000u : 0u;
     const u64 deadline_us = sim_.now_us() + wait_us;
+    offer();
     while (!sim_.has_output() && sim_.now_us() < deadline_us) {
       sim_.tick(std::min(sim_.now_us() + step_us_, deadline_us));
+      offer();
     }
-    return sim_.drain(static_cast<char*>(buf), cap);
+    const std::size_t n = sim_.drain(static_cast<char*>(buf), cap);
+    offer();
+    return n;
+  }
+  // Gives the device what it takes of the held bytes.
+  void offer() {
+    if (held_.empty()) return;
+    held_.erase(0, sim_.feed(held_.data(), held_.size(), sim_.now_us()));
   }
 
   Sim& sim_;
   std::string name_;
   u64 step_us_;
   bool open_ = true;
+  std::string held_;  // written, not yet taken by the device
 };
 
 }  // namespace tendril::link

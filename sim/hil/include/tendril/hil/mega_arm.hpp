@@ -46,6 +46,11 @@ struct MegaArmOptions {
   sim::PlantParams plant = sim::paper_plant_params();
   std::vector<u8> eeprom;  // EEPROM contents at power-up (empty: erased)
   bool profile = false;    // per-stage cycle budget (cycle_monitor.hpp); slower
+  // Output nobody has taken (bytes) beyond which the board's serial port takes no more input.
+  std::size_t output_capacity = 1 << 16;
+  // The firmware pushes reports and events whether or not anyone reads them: beyond this many
+  // bytes untaken the oldest half is dropped, from a line start, and counted (output_dropped).
+  std::size_t max_output = 1 << 22;
 };
 
 // What the plant's bridge inputs were set to at the last sample.
@@ -70,9 +75,20 @@ class MegaArm : public link::Device {
   MegaArm& operator=(const MegaArm&) = delete;
 
   // --- link::Device (times in us of simulated time) ---
-  void feed(const char* bytes, std::size_t n, u64 now_us) override;
+  // Takes bytes while the UART's input queue has room (k_input_room) and the output held is
+  // below output_capacity; returns how many.
+  std::size_t feed(const char* bytes, std::size_t n, u64 now_us) override;
   void tick(u64 now_us) override { advance_to_us(now_us); }
   std::size_t drain(char* out, std::size_t cap) override;
+  u64 output_dropped() const override { return dropped_; }
+  // The emergency stop, feed hold and resume go to the UART even while the output is full
+  // (behind at most k_input_room bytes); the firmware takes them out of the stream itself.
+  bool urgent(char byte) const override;
+  void feed_urgent(char byte, u64 now_us) override;
+
+  // Bytes queued in front of the UART at most, as in the USB-serial bridge before it: the
+  // firmware receives them at the baud rate.
+  static constexpr std::size_t k_input_room = 64;
 
   // --- time ---
   u64 now_us() const { return board_->cycle() / 16; }
@@ -111,6 +127,8 @@ class MegaArm : public link::Device {
   void plant_step(u64 cycle);
   void sample_inputs();
   void drive_encoders(bool all);
+  // Moves the board's UART output to out_, dropping the oldest half beyond max_output.
+  void collect_output();
 
   MegaArmOptions options_;
   std::unique_ptr<MegaBoard> board_;
@@ -126,6 +144,7 @@ class MegaArm : public link::Device {
   u16 counts_address_ = 0;
   u16 eeprom_pending_address_ = 0;
   std::string out_;  // output drained from the board but not yet taken
+  u64 dropped_ = 0;  // bytes of output dropped (max_output)
 };
 
 }  // namespace tendril::hil

@@ -83,7 +83,10 @@ struct VirtualLingxtendOptions {
   bool feed_base = false;                // send the base's pose to the controller
   std::uint32_t base_update_us = 20000;  // how often (us)
   std::chrono::milliseconds bring_up_timeout{500};
-  std::size_t max_output = 1 << 20;  // bytes of output held for a reader (older lines dropped)
+  // The reply buffer (bytes): while it holds this much output nobody has taken, the arm takes
+  // no input and pushes no status reports or events (they wait); nothing is dropped. A reply
+  // may take it past this by one reply.
+  std::size_t output_capacity = 1 << 16;
 
   static std::array<lingxtend::ServoParams, 6> default_servos();
 };
@@ -108,9 +111,13 @@ class VirtualLingxtend : public link::Device {
   VirtualLingxtend& operator=(const VirtualLingxtend&) = delete;
 
   // --- link::Device ---
-  void feed(const char* bytes, std::size_t n, u64 now_us) override;
+  // Takes bytes until the reply buffer is full (output_capacity); returns how many.
+  std::size_t feed(const char* bytes, std::size_t n, u64 now_us) override;
   void tick(u64 now_us) override { advance_to(now_us); }
   std::size_t drain(char* out, std::size_t cap) override;
+  // The emergency stop, feed hold and resume act even while the reply buffer is full.
+  bool urgent(char byte) const override;
+  void feed_urgent(char byte, u64 now_us) override;
 
   // Runs every control cycle due up to now_us (us since power-up); never goes back in time.
   // On the SlcanPty path a call more than two loop periods late runs one cycle, late, instead
@@ -119,8 +126,12 @@ class VirtualLingxtend : public link::Device {
   void run_for(double dt_s);
   u64 now_us() const { return now_us_; }
 
+  // Sends one line (the newline is added) as if the host had typed it, whatever the reply
+  // buffer holds.
   void send_line(const std::string& line);
   const std::string& pending_output() const { return out_; }
+  // True while the reply buffer is full (see output_capacity).
+  bool output_full() const { return out_.size() >= options_.output_capacity; }
   // Takes all output so far.
   std::string take_output();
 

@@ -18,6 +18,7 @@
 #include <functional>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "tendril/controller/worm_controller.hpp"
@@ -34,7 +35,10 @@ struct VirtualArmOptions {
   PlantParams plant = paper_plant_params();
   std::vector<u8> eeprom;   // stored-parameter image to power up with (empty: erased EEPROM)
   bool calibrated = false;  // start calibrated at the canonical posture (no `calibrate` needed)
-  std::size_t max_output = 1 << 20;  // bytes of output held for a reader (older lines dropped)
+  // The reply buffer (bytes): while it holds this much output nobody has taken, the arm takes
+  // no input and pushes no status reports or events (they wait), as the board does while its
+  // transmit ring is full; nothing is dropped. A reply may take it past this by one reply.
+  std::size_t output_capacity = 1 << 16;
 };
 
 // One control cycle as the recorder sees it: after the controller's step and before the
@@ -53,9 +57,13 @@ class VirtualArm : public link::Device {
   VirtualArm& operator=(const VirtualArm&) = delete;
 
   // --- link::Device ---
-  void feed(const char* bytes, std::size_t n, u64 now_us) override;
+  // Takes bytes until the reply buffer is full (output_capacity); returns how many.
+  std::size_t feed(const char* bytes, std::size_t n, u64 now_us) override;
   void tick(u64 now_us) override { advance_to(now_us); }
   std::size_t drain(char* out, std::size_t cap) override;
+  // The emergency stop, feed hold and resume act even while the reply buffer is full.
+  bool urgent(char byte) const override;
+  void feed_urgent(char byte, u64 now_us) override;
 
   // Runs every control cycle due up to now_us (us since power-up); never goes back in time.
   void advance_to(u64 now_us);
@@ -65,11 +73,16 @@ class VirtualArm : public link::Device {
   u64 now_us() const { return now_us_; }
   u64 next_cycle_us() const { return next_cycle_us_; }
 
-  // Sends one line (the newline is added) as if the host had typed it.
+  // Sends one line (the newline is added) as if the host had typed it, whatever the reply
+  // buffer holds.
   void send_line(const std::string& line);
   // Output not yet drained, without draining it.
   const std::string& pending_output() const { return out_; }
   bool has_output() const { return !out_.empty(); }
+  // Takes all output so far.
+  std::string take_output() { return std::exchange(out_, std::string()); }
+  // True while the reply buffer is full (see output_capacity).
+  bool output_full() const { return out_.size() >= options_.output_capacity; }
 
   // A reset of the controller board (the reset button, or the watchdog): the controller starts
   // again from power-up with its stored parameters; the plant and its EEPROM carry on.
