@@ -4,37 +4,73 @@
 // The exact tendril-mega.elf the build produced runs cycle by cycle at 16 MHz (sim/hil);
 // tendril-hil prints the pty's path, and `tendril --port PATH`, a terminal program or a
 // script talk to it as to the board on /dev/ttyACM0. `--eeprom FILE` keeps the board's
-// EEPROM (the stored parameters) in a file across runs. At exit it reports the control
-// cycle's measured time (median and worst) and the encoder interrupts' latency.
+// EEPROM (the stored parameters) in a file across runs, written through atomically whenever
+// the firmware has written a byte (host/eeprom_file.hpp), so that a crash of the simulator
+// loses no more than a power cut loses on the board. At exit it reports the control cycle's
+// measured time (median and worst) and the encoder interrupts' latency.
 #include <CLI/CLI.hpp>
 
 #include <cstdio>
-#include <fstream>
 #include <iostream>
-#include <iterator>
+#include <optional>
+#include <sstream>
 #include <string>
 #include <vector>
 
 #include "tendril/hil/mega_arm.hpp"
+#include "tendril/host/eeprom_file.hpp"
 #include "tendril/link/device_server.hpp"
+#include "tendril/link/line_format.hpp"
 #include "tendril/link/link_error.hpp"
 #include "tendril/link/pty.hpp"
 #include "tendril/link/signal_stop.hpp"
 
 namespace {
 
-std::vector<tendril::u8> read_file(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return {};
-  return std::vector<tendril::u8>(std::istreambuf_iterator<char>(in), {});
-}
+using tendril::u64;
+using tendril::u8;
 
-void write_file(const std::string& path, const std::vector<tendril::u8>& bytes) {
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  out.write(reinterpret_cast<const char*>(bytes.data()),
-            static_cast<std::streamsize>(bytes.size()));
-  if (!out) throw std::runtime_error("cannot write the EEPROM image to " + path);
-}
+// The board as the server runs it, its EEPROM written through to the file after every tick in
+// which the firmware changed it (a byte takes the EEPROM 3.4 ms; a tick is 1 ms).
+class BoardWithEepromFile : public tendril::link::Device {
+ public:
+  // The EEPROM as loaded counts as written: the file is touched only when the firmware
+  // changes a byte.
+  BoardWithEepromFile(tendril::hil::MegaArm& arm, tendril::host::EepromFile* file)
+      : arm_(arm), file_(file), tried_(arm.board().eeprom()) {}
+
+  std::size_t feed(const char* bytes, std::size_t n, u64 now_us) override {
+    return arm_.feed(bytes, n, now_us);
+  }
+  void tick(u64 now_us) override {
+    arm_.tick(now_us);
+    save();
+  }
+  std::size_t drain(char* out, std::size_t cap) override { return arm_.drain(out, cap); }
+  void connection_changed(bool connected, u64 now_us) override {
+    arm_.connection_changed(connected, now_us);
+  }
+  u64 output_dropped() const override { return arm_.output_dropped(); }
+
+  // Writes the EEPROM to the file if it changed since the last attempt; a failure is told
+  // once and tried again at the next change.
+  void save() {
+    if (file_ == nullptr) return;
+    std::vector<u8> image = arm_.board().eeprom();
+    if (image == tried_) return;
+    tried_ = std::move(image);
+    try {
+      file_->save(tried_);
+    } catch (const std::exception& e) {
+      std::cerr << "tendril-hil: " << e.what() << std::endl;
+    }
+  }
+
+ private:
+  tendril::hil::MegaArm& arm_;
+  tendril::host::EepromFile* file_;
+  std::vector<u8> tried_;
+};
 
 }  // namespace
 
@@ -46,7 +82,7 @@ int main(int argc, char** argv) {
   app.add_option("--elf", elf, "the firmware image to run (default: the build's tendril-mega.elf)");
   app.add_option("--link", link_path, "also make a symlink to the pty at PATH");
   app.add_option("--eeprom", eeprom_path,
-                 "keep the board's EEPROM in FILE (read at start, written at exit)");
+                 "keep the board's EEPROM in FILE (read at start, written as it changes)");
   app.add_option("--payload", payload_kg, "payload at the endpoint (kg)")
       ->check(CLI::Range(0.0, 5.0));
   app.add_flag("-q,--quiet", quiet, "print only the pty's path");
@@ -55,22 +91,47 @@ int main(int argc, char** argv) {
   try {
     tendril::hil::MegaArmOptions opt;
     opt.elf = elf;
-    if (!eeprom_path.empty()) opt.eeprom = read_file(eeprom_path);
+    std::optional<tendril::host::EepromFile> eeprom;
+    if (!eeprom_path.empty()) {
+      eeprom.emplace(eeprom_path, tendril::hil::MegaBoard::k_eeprom_bytes);
+      if (!eeprom->notice().empty()) std::cerr << "tendril-hil: " << eeprom->notice() << std::endl;
+      opt.eeprom = eeprom->loaded();
+    }
     tendril::hil::MegaArm arm(opt);
     arm.plant().set_payload_kg(payload_kg);
+    BoardWithEepromFile device(arm, eeprom ? &*eeprom : nullptr);
+
+    // The firmware's `event boot` comes before anyone can connect, as on the board: a client
+    // that connects later must not take it for a restart. Its problems go to the console.
+    // Runs until the boot line is complete and the lines after it (an alarm) have followed:
+    // 20 ms without a byte (at 115 200 baud one comes every 87 us while a line goes out).
+    std::string power_up;
+    for (int ms = 0, quiet_ms = 0; ms < 2000 && quiet_ms < 20; ++ms) {
+      arm.run_for(1e-3);
+      const std::string more = arm.take_output();
+      power_up += more;
+      const std::size_t boot = power_up.find("event boot");
+      const bool booted = boot != std::string::npos && power_up.find('\n', boot) != std::string::npos;
+      quiet_ms = booted && more.empty() ? quiet_ms + 1 : 0;
+    }
+    std::istringstream lines(power_up);
+    for (std::string line; std::getline(lines, line);) {
+      if (!line.empty() && line.back() == '\r') line.pop_back();
+      if (tendril::link::is_problem_event(line)) std::cerr << "tendril-hil: " << line << std::endl;
+    }
 
     tendril::link::SignalStop signals;
     tendril::link::Pty pty(link_path);
     tendril::link::DeviceServerOptions so;
     so.tick_hz = 1000;  // the simulation advances 1 ms a tick; the firmware keeps its own time
     so.stop_also = &tendril::link::SignalStop::flag();
-    so.on_output_lost = [](tendril::u64 bytes, bool connected) {
+    so.on_output_lost = [](u64 bytes, bool connected) {
       std::cerr << "tendril-hil: " << bytes << " bytes of output lost: "
                 << (connected ? "the client did not read them"
                               : "no client was connected to read them")
                 << std::endl;
     };
-    tendril::link::DeviceServer server(arm, pty, so);
+    tendril::link::DeviceServer server(device, pty, so);
     if (quiet) {
       std::cout << pty.client_path() << std::endl;
     } else {
@@ -80,7 +141,7 @@ int main(int argc, char** argv) {
       std::cout << "; send `calibrate` first; Ctrl-C stops" << std::endl;
     }
     server.run();
-    if (!eeprom_path.empty()) write_file(eeprom_path, arm.board().eeprom());
+    device.save();
     if (!quiet) {
       const auto st = server.stats();
       const tendril::hil::Summary c = tendril::hil::summarize(arm.monitor().cycle_times());

@@ -5,20 +5,23 @@
 // (sim/), behind the same line protocol. tendril-sim prints the pty's path; anything that can
 // open a serial port — `tendril --port PATH`, a terminal program, a script — talks to it as
 // to the board on /dev/ttyACM0. `--link PATH` adds a stable symlink to the pty. Stored
-// parameters live in the simulated EEPROM; `--eeprom FILE` keeps them in a file across runs.
+// parameters live in the simulated EEPROM; `--eeprom FILE` keeps them in a file across runs,
+// written through atomically at every store (host/eeprom_file.hpp), so that a crash loses
+// nothing the controller answered as stored.
 #include <CLI/CLI.hpp>
 
 #include <cstdio>
-#include <fstream>
 #include <iostream>
-#include <iterator>
 #include <optional>
+#include <span>
 #include <sstream>
 #include <string>
 #include <vector>
 
 #include "lingxtend_sim.hpp"
+#include "tendril/host/eeprom_file.hpp"
 #include "tendril/link/device_server.hpp"
+#include "tendril/link/line_format.hpp"
 #include "tendril/link/link_error.hpp"
 #include "tendril/link/pty.hpp"
 #include "tendril/link/signal_stop.hpp"
@@ -45,16 +48,14 @@ tendril::sim::Obstacle parse_sphere(const std::string& text) {
   return tendril::sim::sphere(Vec3<double>{{v[0] * 1e-3, v[1] * 1e-3, v[2] * 1e-3}}, v[3] * 1e-3);
 }
 
-std::vector<tendril::u8> read_file(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return {};
-  return std::vector<tendril::u8>(std::istreambuf_iterator<char>(in), {});
-}
-
-void write_file(const std::string& path, std::span<const tendril::u8> bytes) {
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  out.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
-  if (!out) throw std::runtime_error("cannot write the EEPROM image to " + path);
+// What the controller said at power-up, before anyone could connect: a problem (516, 517)
+// goes to the console, since no client will see the line.
+void print_boot_problems(const std::string& power_up_output) {
+  std::istringstream in(power_up_output);
+  for (std::string line; std::getline(in, line);) {
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (tendril::link::is_problem_event(line)) std::cerr << "tendril-sim: " << line << std::endl;
+  }
 }
 
 }  // namespace
@@ -68,7 +69,7 @@ int main(int argc, char** argv) {
   std::vector<std::string> obstacles;
   app.add_option("--link", link_path, "also make a symlink to the pty at PATH");
   app.add_option("--eeprom", eeprom_path,
-                 "keep the stored parameters in FILE (read at start, written at exit)");
+                 "keep the stored parameters in FILE (read at start, written at every store)");
   app.add_flag("--calibrated", calibrated, "start calibrated at the calibration posture");
   app.add_option("--payload", payload_kg, "payload at the endpoint (kg)")->check(CLI::Range(0.0, 5.0));
   app.add_option("--obstacle", obstacles, "a rigid sphere X,Y,Z,R (mm) in the workspace; repeatable");
@@ -129,11 +130,32 @@ int main(int argc, char** argv) {
   try {
     tendril::sim::VirtualArmOptions opt;
     opt.calibrated = calibrated;
-    if (!eeprom_path.empty()) opt.eeprom = read_file(eeprom_path);
+    std::optional<tendril::host::EepromFile> eeprom;
+    if (!eeprom_path.empty()) {
+      eeprom.emplace(eeprom_path, tendril::sim::PlantHal::k_eeprom_bytes);
+      if (!eeprom->notice().empty()) std::cerr << "tendril-sim: " << eeprom->notice() << std::endl;
+      opt.eeprom = eeprom->loaded();
+    }
     std::optional<tendril::sim::VirtualArm> arm;
     arm.emplace(opt);
     arm->plant().set_payload_kg(payload_kg);
     for (const auto& o : obstacles) arm->plant().add_obstacle(parse_sphere(o));
+    if (eeprom) {
+      // Written through before the controller answers: a `set` answered ok is in the file.
+      arm->hal().on_store([&](std::span<const tendril::u8> image) {
+        try {
+          eeprom->save(image);
+          return true;
+        } catch (const std::exception& e) {
+          std::cerr << "tendril-sim: " << e.what() << "; the store is refused (516)" << std::endl;
+          return false;
+        }
+      });
+    }
+    // The power-up cycle says `event boot`, before anyone can connect, as on the arm: a client
+    // that connects later must not take it for a restart. Its problems go to the console.
+    arm->advance_to(arm->now_us());
+    print_boot_problems(arm->take_output());
 
     tendril::link::SignalStop signals;
     tendril::link::Pty pty(link_path);
@@ -156,7 +178,6 @@ int main(int argc, char** argv) {
                 << "; Ctrl-C stops" << std::endl;
     }
     server.run();
-    if (!eeprom_path.empty()) write_file(eeprom_path, arm->hal().eeprom());
     const auto st = server.stats();
     if (!quiet) {
       std::cerr << "tendril-sim: stopped after " << st.now_us / 1000000.0 << " s, " << st.ticks

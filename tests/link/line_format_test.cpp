@@ -35,6 +35,17 @@ TEST(LineKind, WordsSplitOnBlanks) {
   EXPECT_EQ(first_word(""), "");
 }
 
+TEST(LineKind, ProblemEventsAreAlarmsAndBootsWithACode) {
+  EXPECT_FALSE(is_problem_event("event boot worm3dof 0.1.0"));
+  EXPECT_FALSE(is_problem_event("event boot worm3dof 0.1.0 "));
+  EXPECT_TRUE(is_problem_event(
+      "event boot worm3dof 0.1.0 516 params_corrupt: stored parameters failed their checksum"));
+  EXPECT_TRUE(is_problem_event("event alarm 501 emergency_stop: stopped"));
+  EXPECT_FALSE(is_problem_event("event motion_complete"));
+  EXPECT_FALSE(is_problem_event("status state=idle"));
+  EXPECT_FALSE(is_problem_event("error 516 params_corrupt: the parameters could not be stored"));
+}
+
 TEST(Checksum, XorOfTheTextAsTwoUpperCaseHexDigits) {
   // The NMEA 0183 example sentence and its published checksum.
   EXPECT_EQ(line_checksum("GPGGA,092750.000,5321.6802,N,00630.3372,W,1,8,1.03,61.7,M,55.2,M,,"),

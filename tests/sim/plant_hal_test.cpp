@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <array>
+#include <span>
+#include <vector>
 #include <cmath>
 #include <concepts>
 #include <numbers>
@@ -130,6 +132,32 @@ TEST(PlantHal, EepromSurvivesARestart) {
   EXPECT_FALSE(hal.store_params(zeros.data(), zeros.size()));
   ASSERT_TRUE(hal.load_params(back.data(), back.size()));
   EXPECT_EQ(back, image);
+}
+
+// on_store sees every store before it returns; refusing it fails the store and leaves the
+// EEPROM as it was (a file that cannot take the image must not be told it was stored).
+TEST(PlantHal, OnStoreSeesEachStoreAndCanRefuseIt) {
+  PlantHal hal;
+  std::vector<std::vector<u8>> seen;
+  bool accept = true;
+  hal.on_store([&](std::span<const u8> e) {
+    seen.emplace_back(e.begin(), e.end());
+    return accept;
+  });
+  const std::array<u8, 4> a{1, 2, 3, 4}, b{9, 9, 9, 9};
+  ASSERT_TRUE(hal.store_params(a.data(), a.size()));
+  ASSERT_EQ(seen.size(), 1u);
+  ASSERT_EQ(seen[0].size(), PlantHal::k_eeprom_bytes);
+  EXPECT_EQ(seen[0][3], 4);
+  EXPECT_EQ(seen[0][4], 0xFF);
+  accept = false;
+  EXPECT_FALSE(hal.store_params(b.data(), b.size()));
+  ASSERT_EQ(seen.size(), 2u);
+  EXPECT_EQ(seen[1][0], 9);
+  std::array<u8, 4> back{};
+  ASSERT_TRUE(hal.load_params(back.data(), back.size()));
+  EXPECT_EQ(back, a) << "the refused store is undone";
+  EXPECT_EQ(hal.eeprom_writes(), 1u);
 }
 
 }  // namespace

@@ -33,6 +33,16 @@ std::string_view after_first_word(std::string_view line) {
   return rest;
 }
 
+bool is_problem_event(std::string_view line) {
+  if (first_word(line) != "event") return false;
+  std::string_view rest = after_first_word(trim(line));
+  const std::string_view kind = first_word(rest);
+  if (kind == "alarm") return true;
+  if (kind != "boot") return false;
+  for (int words = 0; words < 3; ++words) rest = after_first_word(rest);  // boot ARM VERSION
+  return !rest.empty();
+}
+
 LineKind classify_line(std::string_view line) {
   const std::string_view w = first_word(line);
   if (w == "ok") return LineKind::Ok;

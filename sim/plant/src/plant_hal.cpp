@@ -34,7 +34,13 @@ bool PlantHal::load_params(u8* dst, usize n) {
 
 bool PlantHal::store_params(const u8* src, usize n) {
   if (eeprom_write_fault_ || n > k_eeprom_bytes || (src == nullptr && n > 0)) return false;
+  std::array<u8, k_eeprom_bytes> before;
+  if (on_store_) before = eeprom_;
   std::copy_n(src, n, eeprom_.begin());
+  if (on_store_ && !on_store_(eeprom_)) {
+    eeprom_ = before;
+    return false;
+  }
   ++eeprom_writes_;
   return true;
 }

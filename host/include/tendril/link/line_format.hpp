@@ -32,6 +32,12 @@ std::string_view first_word(std::string_view line);
 // The text after the first word and the spaces that follow it ("" if none).
 std::string_view after_first_word(std::string_view line);
 
+// True for an event that reports a problem: `event alarm ...`, or `event boot ARM VERSION`
+// followed by a code (a start with a problem, e.g. 516); false for a clean `event boot ARM
+// VERSION` and for any other line. (The simulators put these on the console at power-up,
+// before a client can see them.)
+bool is_problem_event(std::string_view line);
+
 // XOR of the bytes of `text`, the NMEA-style checksum of a request.
 u8 line_checksum(std::string_view text);
 // `text*HH`: the text with its checksum as two upper-case hex digits.

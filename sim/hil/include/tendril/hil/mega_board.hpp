@@ -111,7 +111,8 @@ class MegaBoard {
   // --- ADC ---
   void set_adc_mv(u8 channel, u32 millivolts);
 
-  // --- EEPROM (4096 bytes) ---
+  // --- EEPROM ---
+  static constexpr std::size_t k_eeprom_bytes = 4096;  // ATmega2560
   std::vector<u8> eeprom() const;
   void set_eeprom(std::span<const u8> bytes);  // the rest erased (0xFF)
 

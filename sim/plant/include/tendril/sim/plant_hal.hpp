@@ -12,6 +12,7 @@
 #pragma once
 
 #include <array>
+#include <functional>
 #include <span>
 
 #include "tendril/control/hbridge.hpp"
@@ -52,12 +53,16 @@ class PlantHal {
   void set_eeprom(std::span<const u8> image);
   void set_eeprom_write_fault(bool failing) { eeprom_write_fault_ = failing; }
   u32 eeprom_writes() const { return eeprom_writes_; }  // store_params calls that succeeded
+  // Called after each store with the whole EEPROM, before store_params returns (e.g. to keep
+  // it in a file); false fails the store and puts the EEPROM back as it was. nullptr: none.
+  void on_store(std::function<bool(std::span<const u8>)> f) { on_store_ = std::move(f); }
 
  private:
   Plant plant_;
   std::array<i32, 3> count_zero_{};
   std::array<u8, k_eeprom_bytes> eeprom_{};
   bool eeprom_write_fault_ = false;
+  std::function<bool(std::span<const u8>)> on_store_;
   u32 eeprom_writes_ = 0;
 };
 
