@@ -111,7 +111,8 @@ int main(int argc, char** argv) {
       const std::string more = arm.take_output();
       power_up += more;
       const std::size_t boot = power_up.find("event boot");
-      const bool booted = boot != std::string::npos && power_up.find('\n', boot) != std::string::npos;
+      const bool booted =
+          boot != std::string::npos && power_up.find('\n', boot) != std::string::npos;
       quiet_ms = booted && more.empty() ? quiet_ms + 1 : 0;
     }
     std::istringstream lines(power_up);

@@ -68,8 +68,9 @@ void write_file_atomic(const std::string& path_given, std::span<const u8> bytes)
     if (w < 0 && errno == EINTR) continue;
     if (w <= 0) {
       const int err = w < 0 ? errno : EIO;
-      fail(path, "writing " + tmp_path + " (" + std::to_string(done) + " of " +
-                     std::to_string(bytes.size()) + " bytes written)",
+      fail(path,
+           "writing " + tmp_path + " (" + std::to_string(done) + " of " +
+               std::to_string(bytes.size()) + " bytes written)",
            err);
     }
     done += static_cast<std::size_t>(w);

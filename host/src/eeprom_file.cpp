@@ -20,8 +20,7 @@ EepromFile::EepromFile(std::string path, std::size_t eeprom_bytes) : path_(std::
   if (::stat(path_.c_str(), &st) != 0) {
     const int err = errno;
     if (err != ENOENT) {
-      throw std::runtime_error("cannot read the EEPROM image " + path_ + ": " +
-                               std::strerror(err));
+      throw std::runtime_error("cannot read the EEPROM image " + path_ + ": " + std::strerror(err));
     }
     notice_ = "no EEPROM image " + path_ +
               " yet: a first start on the defaults; the file is written at the first store";

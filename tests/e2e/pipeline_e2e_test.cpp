@@ -1,6 +1,6 @@
 // A client that pipelines: thousands of requests written to the simulator's pty without
-// waiting for replies, nothing read for a while, then every reply read. tendril-sim (the worm arm and the
-// LingXtend arm) as child processes on real pseudo-terminals; the replies (hundreds of
+// waiting for replies, nothing read for a while, then every reply read. tendril-sim (the worm arm
+// and the LingXtend arm) as child processes on real pseudo-terminals; the replies (hundreds of
 // kilobytes, far more than any buffer on the way holds) must all arrive, each exactly once:
 // the simulator stops reading while its output cannot be written, as a serial line with
 // hardware handshake would, and drops nothing while the client is connected.

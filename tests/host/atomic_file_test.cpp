@@ -20,7 +20,9 @@ using test::file_bytes;
 using test::put_file;
 using test::TempDir;
 
-std::vector<u8> bytes_of(const std::string& s) { return std::vector<u8>(s.begin(), s.end()); }
+std::vector<u8> bytes_of(const std::string& s) {
+  return std::vector<u8>(s.begin(), s.end());
+}
 
 TEST(AtomicFile, CreatesAndReplacesAFileWhole) {
   TempDir dir;

@@ -196,7 +196,7 @@ TEST(DeviceServer, InputWaitsWhileTheDeviceCannotTakeItAndEveryReplyArrives) {
   Echo dev;
   ScriptStream s;
   for (int i = 0; i < 30; ++i) s.add(std::string(100, '?'));  // 3000 requests, pipelined
-  s.accept = 0;                                                // the client reads nothing ...
+  s.accept = 0;                                               // the client reads nothing ...
   std::size_t unread_while_stalled = 0;
   u64 waits_while_stalled = 0;
   DeviceServer server(
@@ -230,7 +230,7 @@ TEST(DeviceServer, UrgentBytesPassInputHeldBack) {
   Echo dev;
   ScriptStream s;
   for (int i = 0; i < 5; ++i) s.add(std::string(100, '?'));
-  s.add("!");   // the emergency stop, behind 500 requests
+  s.add("!");    // the emergency stop, behind 500 requests
   s.accept = 0;  // the client reads nothing
   DeviceServer server(dev, s,
                       {.tick_hz = 1000, .fast = true, .max_ticks = 100, .max_pending = 4096});

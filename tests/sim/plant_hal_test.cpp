@@ -3,11 +3,11 @@
 #include <gtest/gtest.h>
 
 #include <array>
-#include <span>
-#include <vector>
 #include <cmath>
 #include <concepts>
 #include <numbers>
+#include <span>
+#include <vector>
 
 #include "plant_testing.hpp"
 #include "tendril/arms/worm3dof_drive.hpp"

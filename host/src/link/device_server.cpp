@@ -110,7 +110,8 @@ void DeviceServer::update_connection(u64 now_us) {
 
 void DeviceServer::report_discarded() {
   const u64 d = bytes_discarded_.load();
-  if (d > discard_told_ && options_.on_output_lost) options_.on_output_lost(d - discard_told_, false);
+  if (d > discard_told_ && options_.on_output_lost)
+    options_.on_output_lost(d - discard_told_, false);
   discard_told_ = d;
 }
 
@@ -121,8 +122,8 @@ void DeviceServer::feed(const char* bytes, std::size_t n, u64 now_us) {
 
 bool DeviceServer::offer_input(u64 now_us) {
   while (!input_.empty()) {
-    const std::size_t took = std::min(device_.feed(input_.data(), input_.size(), now_us),
-                                      input_.size());
+    const std::size_t took =
+        std::min(device_.feed(input_.data(), input_.size(), now_us), input_.size());
     add(bytes_in_, took);
     input_.erase(0, took);
     // Answers to real-time bytes go out at once, not at the next tick; draining the device
@@ -239,8 +240,7 @@ void DeviceServer::run_real_time() {
         // the rest waits here and then in the kernel until the ticks have drained it.
         if (input_.size() < options_.max_held) {
           const std::size_t room = std::min(sizeof buf, options_.max_held - input_.size());
-          const std::size_t n =
-              stream_.read(buf, room, Nanoseconds(static_cast<long long>(wait)));
+          const std::size_t n = stream_.read(buf, room, Nanoseconds(static_cast<long long>(wait)));
           if (n > 0) hold(buf, n, stamp());
         } else if (now < deadline) {
           sleep_until_ns(deadline);

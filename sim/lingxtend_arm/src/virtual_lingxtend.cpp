@@ -7,8 +7,8 @@
 #include <thread>
 
 #include "tendril/can/slcan_bus.hpp"
-#include "tendril/protocol/line_reader.hpp"
 #include "tendril/canopen/cia402.hpp"
+#include "tendril/protocol/line_reader.hpp"
 #include "tendril/sim/lingxtend/slcan_adapter.hpp"
 
 namespace tendril::sim {
@@ -32,7 +32,9 @@ std::array<lingxtend::ServoParams, 6> VirtualLingxtendOptions::default_servos() 
   return p;
 }
 
-void VirtualLingxtend::Sink::write(const char* s, usize n) { arm->out_.append(s, n); }
+void VirtualLingxtend::Sink::write(const char* s, usize n) {
+  arm->out_.append(s, n);
+}
 
 VirtualLingxtend::VirtualLingxtend(VirtualLingxtendOptions options) : options_(std::move(options)) {
   std::array<lingxtend::ServoParams, 6> servos = options_.servos;

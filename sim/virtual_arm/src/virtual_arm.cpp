@@ -13,7 +13,9 @@ namespace {
 u32 wrap_us(u64 t_us) { return static_cast<u32>(t_us & 0xffffffffu); }
 }  // namespace
 
-void VirtualArm::Sink::write(const char* s, usize n) { arm->out_.append(s, n); }
+void VirtualArm::Sink::write(const char* s, usize n) {
+  arm->out_.append(s, n);
+}
 
 VirtualArm::VirtualArm(VirtualArmOptions options)
     : options_(std::move(options)), hal_(options_.plant) {
