@@ -51,6 +51,8 @@ class BoardWithEepromFile : public tendril::link::Device {
     arm_.connection_changed(connected, now_us);
   }
   u64 output_dropped() const override { return arm_.output_dropped(); }
+  bool urgent(char byte) const override { return arm_.urgent(byte); }
+  void feed_urgent(char byte, u64 now_us) override { arm_.feed_urgent(byte, now_us); }
 
   // Writes the EEPROM to the file if it changed since the last attempt; a failure is told
   // once and tried again at the next change.
