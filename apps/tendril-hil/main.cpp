@@ -4,9 +4,9 @@
 // The exact tendril-mega.elf the build produced runs cycle by cycle at 16 MHz (sim/hil);
 // tendril-hil prints the pty's path, and `tendril --port PATH`, a terminal program or a
 // script talk to it as to the board on /dev/ttyACM0. `--eeprom FILE` keeps the board's
-// EEPROM (the stored parameters) in a file across runs, written through atomically whenever
-// the firmware has written a byte (host/eeprom_file.hpp), so that a crash of the simulator
-// loses no more than a power cut loses on the board. At exit it reports the control cycle's
+// EEPROM (the stored parameters) in a file across runs, written through atomically as the
+// firmware writes its EEPROM (host/eeprom_file.hpp), so that a crash of the simulator loses
+// no more than a power cut loses on the board. At exit it reports the control cycle's
 // measured time (median and worst) and the encoder interrupts' latency.
 #include <CLI/CLI.hpp>
 
@@ -30,8 +30,10 @@ namespace {
 using tendril::u64;
 using tendril::u8;
 
-// The board as the server runs it, its EEPROM written through to the file after every tick in
-// which the firmware changed it (a byte takes the EEPROM 3.4 ms; a tick is 1 ms).
+// The board as the server runs it, its EEPROM written through to the file whenever the
+// firmware has changed it: once the firmware has finished writing (a `set` takes it 22 ms),
+// and every 50 ms while it goes on (a whole image takes 0.57 s), since an atomic write costs
+// a few milliseconds of fsync, up to tens on a busy disk.
 class BoardWithEepromFile : public tendril::link::Device {
  public:
   // The EEPROM as loaded counts as written: the file is touched only when the firmware
@@ -44,7 +46,9 @@ class BoardWithEepromFile : public tendril::link::Device {
   }
   void tick(u64 now_us) override {
     arm_.tick(now_us);
+    if (arm_.eeprom_writing() && now_us < last_save_us_ + k_save_every_us) return;
     save();
+    last_save_us_ = now_us;
   }
   std::size_t drain(char* out, std::size_t cap) override { return arm_.drain(out, cap); }
   void connection_changed(bool connected, u64 now_us) override {
@@ -55,7 +59,7 @@ class BoardWithEepromFile : public tendril::link::Device {
   void feed_urgent(char byte, u64 now_us) override { arm_.feed_urgent(byte, now_us); }
 
   // Writes the EEPROM to the file if it changed since the last attempt; a failure is told
-  // once and tried again at the next change.
+  // and tried again at the next change.
   void save() {
     if (file_ == nullptr) return;
     std::vector<u8> image = arm_.board().eeprom();
@@ -69,9 +73,12 @@ class BoardWithEepromFile : public tendril::link::Device {
   }
 
  private:
+  static constexpr u64 k_save_every_us = 50000;
+
   tendril::hil::MegaArm& arm_;
   tendril::host::EepromFile* file_;
   std::vector<u8> tried_;
+  u64 last_save_us_ = 0;
 };
 
 }  // namespace
