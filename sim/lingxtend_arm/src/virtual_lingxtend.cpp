@@ -8,6 +8,7 @@
 
 #include "tendril/can/slcan_bus.hpp"
 #include "tendril/canopen/cia402.hpp"
+#include "tendril/protocol/line_reader.hpp"
 #include "tendril/sim/lingxtend/slcan_adapter.hpp"
 
 namespace tendril::sim {
@@ -33,12 +34,6 @@ std::array<lingxtend::ServoParams, 6> VirtualLingxtendOptions::default_servos() 
 
 void VirtualLingxtend::Sink::write(const char* s, usize n) {
   arm->out_.append(s, n);
-  if (arm->out_.size() > arm->options_.max_output) {
-    // Nobody is reading: keep the newest output, from a line start.
-    const std::size_t cut = arm->out_.size() - arm->options_.max_output / 2;
-    const std::size_t nl = arm->out_.find('\n', cut);
-    arm->out_.erase(0, nl == std::string::npos ? arm->out_.size() : nl + 1);
-  }
 }
 
 VirtualLingxtend::VirtualLingxtend(VirtualLingxtendOptions options) : options_(std::move(options)) {
@@ -156,15 +151,33 @@ VirtualLingxtend::~VirtualLingxtend() {
   adapter_.reset();
 }
 
-void VirtualLingxtend::feed(const char* bytes, std::size_t n, u64 now_us) {
+std::size_t VirtualLingxtend::feed(const char* bytes, std::size_t n, u64 now_us) {
+  advance_to(now_us);
+  const u32 t = wrap_us(now_us_);
+  controller_->link_activity(t);
+  std::size_t took = 0;
+  while (took < n && !output_full()) {
+    session_->receive(static_cast<u8>(bytes[took]), t);
+    ++took;
+  }
+  return took;
+}
+
+bool VirtualLingxtend::urgent(char byte) const {
+  return protocol::is_silent_realtime(static_cast<u8>(byte));
+}
+
+void VirtualLingxtend::feed_urgent(char byte, u64 now_us) {
   advance_to(now_us);
   controller_->link_activity(wrap_us(now_us_));
-  session_->receive(reinterpret_cast<const u8*>(bytes), n, wrap_us(now_us_));
+  session_->receive(static_cast<u8>(byte), wrap_us(now_us_));
 }
 
 void VirtualLingxtend::send_line(const std::string& line) {
   const std::string text = line + "\n";
-  feed(text.data(), text.size(), now_us_);
+  advance_to(now_us_);
+  controller_->link_activity(wrap_us(now_us_));
+  session_->receive(reinterpret_cast<const u8*>(text.data()), text.size(), wrap_us(now_us_));
 }
 
 std::size_t VirtualLingxtend::drain(char* out, std::size_t cap) {
@@ -212,7 +225,7 @@ void VirtualLingxtend::cycle() {
   }
   if (host_here_) controller_->link_activity(t);
   controller_->step(t);
-  session_->tick(t);
+  if (!output_full()) session_->tick(t);  // reports and events wait while the buffer is full
   if (on_cycle_) {
     on_cycle_(LxCycleView{now_us_, *controller_,
                           options_.bus_path == LxBusPath::Simulated ? sim_bus_.get() : nullptr,
