@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "tendril/canopen/cia402.hpp"
+#include "lingxtend_arm_testing.hpp"
 #include "tendril/sim/virtual_lingxtend.hpp"
 
 namespace tendril::sim::test {
@@ -17,16 +18,6 @@ namespace {
 
 using protocol::State;
 namespace cia = canopen::cia402;
-
-std::vector<std::string> lines_of(const std::string& text) {
-  std::vector<std::string> v;
-  std::istringstream in(text);
-  for (std::string l; std::getline(in, l);) {
-    while (!l.empty() && (l.back() == '\r' || l.back() == '\n')) l.pop_back();
-    if (!l.empty()) v.push_back(l);
-  }
-  return v;
-}
 
 bool is_final(const std::string& l) { return l == "ok" || l.rfind("error", 0) == 0; }
 

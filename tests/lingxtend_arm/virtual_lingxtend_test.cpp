@@ -13,22 +13,13 @@
 
 #include "tendril/arms/lingxtend.hpp"
 #include "tendril/canopen/cia402.hpp"
+#include "lingxtend_arm_testing.hpp"
 #include "tendril/sim/virtual_lingxtend.hpp"
 
 namespace tendril::sim::test {
 namespace {
 
 using protocol::State;
-
-std::vector<std::string> lines_of(const std::string& text) {
-  std::vector<std::string> v;
-  std::istringstream in(text);
-  for (std::string l; std::getline(in, l);) {
-    while (!l.empty() && (l.back() == '\r' || l.back() == '\n')) l.pop_back();
-    if (!l.empty()) v.push_back(l);
-  }
-  return v;
-}
 
 // Sends a line and runs until its final reply (ok / error ...); returns every line since.
 std::vector<std::string> send(VirtualLingxtend& arm, const std::string& line) {
