@@ -33,6 +33,19 @@ function(tendril_add_avr_link_test name source)
                    -P ${PROJECT_SOURCE_DIR}/tests/avr/build_core_on_avr.cmake)
 endfunction()
 
+# tendril_add_fuzz_test(<area> <target>): the libFuzzer target fuzz/<target>_fuzzer.cpp built
+# with clang and run on its seed corpus for 12 s with seed 1, as the test
+# <area>.fuzz_<target>_briefly; `./run fuzz SECONDS` runs the targets longer (fuzz/README.md).
+find_program(TENDRIL_CLANGXX NAMES clang++-14 clang++ REQUIRED)
+function(tendril_add_fuzz_test area target)
+  add_test(NAME ${area}.fuzz_${target}_briefly
+           COMMAND ${CMAKE_COMMAND} -DCLANGXX=${TENDRIL_CLANGXX}
+                   -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/fuzz
+                   -DFUZZ_TARGET=${target} -DSECONDS=12 -DSEED=1
+                   -P ${PROJECT_SOURCE_DIR}/fuzz/run_fuzzer.cmake)
+  set_tests_properties(${area}.fuzz_${target}_briefly PROPERTIES TIMEOUT 300)
+endfunction()
+
 add_subdirectory(core)
 add_subdirectory(motion)
 add_subdirectory(control)

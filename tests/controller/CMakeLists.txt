@@ -1,4 +1,5 @@
-# The worm-arm controller on a fake HAL driving a simple three-axis plant (fake_arm.hpp).
+# The worm-arm controller on a fake HAL driving a simple three-axis plant (fake_arm.hpp,
+# worm_fake_hal.hpp).
 tendril_add_test(controller_test
                  SOURCES controller_state_test.cpp controller_motion_test.cpp
                          controller_monitor_test.cpp controller_params_test.cpp
@@ -17,3 +18,7 @@ tendril_add_test(lingxtend_controller_test
 
 # The LingXtend controller and session in float with the NullServoHal, linked for the ATmega2560.
 tendril_add_avr_link_test(lingxtend_controller lingxtend_on_avr.cpp)
+
+# The libFuzzer targets over each controller behind its session, on these fakes (fuzz/).
+tendril_add_fuzz_test(controller worm_controller)
+tendril_add_fuzz_test(controller lingxtend_controller)

@@ -1,6 +1,8 @@
-// A controller stand-in for the protocol tests and the fuzzer: it records every call the
+// A controller stand-in for the protocol tests and the fuzzers: it records every call the
 // session makes, answers with replies and data set by the test, and queues events to push.
-// Also a sink that keeps the lines written and checks their framing.
+// The worm arm's request and report by default; Req and Report are another grammar's (the
+// LingXtend's: lx::Request<T>, lx::StatusReport<T>). Also a sink that keeps the lines written
+// and checks their framing.
 #pragma once
 
 #include <cstring>
@@ -12,16 +14,16 @@
 
 namespace tendril::protocol::test {
 
-template <typename T>
+template <typename T, typename Req = Request<T>, typename Report = StatusReport<T>>
 struct FakeDevice {
   // What the session asked.
-  std::vector<Request<T>> handled;
+  std::vector<Req> handled;
   std::vector<Realtime> realtime_bytes;
   mutable int status_calls = 0;
 
   // What it answers.
   Reply<T> reply{Status::Ok, Detail<T>{0, 0, 0}};
-  StatusReport<T> report{};
+  Report report{};
   std::deque<Event<T>> events;
   std::vector<ParamInfo<T>> params{
       ParamInfo<T>{"kp_v_per_deg", "V/deg", T(200), T(0), T(500)},
@@ -32,12 +34,12 @@ struct FakeDevice {
   const char* arm = "worm3dof";
   const char* firmware = "0.1.0";
 
-  Reply<T> handle(const Request<T>& r, u32) {
+  Reply<T> handle(const Req& r, u32) {
     handled.push_back(r);
     return reply;
   }
   void realtime(Realtime b, u32) { realtime_bytes.push_back(b); }
-  StatusReport<T> status() const {
+  Report status() const {
     ++status_calls;
     return report;
   }

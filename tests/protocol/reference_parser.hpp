@@ -49,10 +49,10 @@ inline std::string lower(std::string s) {
   return s;
 }
 
-// The request a received line (realtime bytes removed, no terminator) is, if it is a valid one
-// at all; nullopt for every line that must be answered with an error.
-template <typename T>
-std::optional<ReferenceRequest> reference_parse(const std::string& raw) {
+// The words of a received line (realtime bytes removed, no terminator) once its length, its
+// bytes and its checksum pass; nullopt for a line that must be answered with an error. Both
+// grammars frame their lines so (lingxtend_reference_parser.hpp is the other's oracle).
+inline std::optional<std::vector<std::string>> reference_words(const std::string& raw) {
   if (raw.size() > k_max_line) return std::nullopt;
   for (unsigned char c : raw) {
     if ((c < 0x20 && c != '\t') || c >= 0x7f) return std::nullopt;
@@ -81,6 +81,26 @@ std::optional<ReferenceRequest> reference_parse(const std::string& raw) {
   }
   if (!cur.empty()) w.push_back(cur);
   if (w.empty()) return std::nullopt;
+  return w;
+}
+
+// True if s is a parameter name the protocol accepts (compared in lower case).
+inline bool reference_name(const std::string& s) {
+  if (s.size() > k_max_name) return false;
+  for (char c : s) {
+    const unsigned char u = static_cast<unsigned char>(std::tolower(static_cast<unsigned char>(c)));
+    if (!std::islower(u) && !std::isdigit(u) && u != '_') return false;
+  }
+  return true;
+}
+
+// The request a received line (realtime bytes removed, no terminator) is, if it is a valid one
+// at all; nullopt for every line that must be answered with an error.
+template <typename T>
+std::optional<ReferenceRequest> reference_parse(const std::string& raw) {
+  const std::optional<std::vector<std::string>> words_or = reference_words(raw);
+  if (!words_or) return std::nullopt;
+  const std::vector<std::string>& w = *words_or;
   static const char* const words[] = {
       "help",   "info", "params", "get",  "set",     "status", "calibrate", "jog",   "move",
       "joints", "run",  "point",  "stop", "gripper", "clear",  "report",    "estop", "reduced"};
@@ -113,15 +133,8 @@ std::optional<ReferenceRequest> reference_parse(const std::string& raw) {
     case Verb::Get:
     case Verb::Set: {
       if (argc != (r.verb == Verb::Set ? 2u : 1u)) return std::nullopt;
-      const std::string name = lower(w[1]);
-      if (name.size() > k_max_name) return std::nullopt;
-      for (char c : name) {
-        if (!std::islower(static_cast<unsigned char>(c)) &&
-            !std::isdigit(static_cast<unsigned char>(c)) && c != '_') {
-          return std::nullopt;
-        }
-      }
-      r.name = name;
+      if (!reference_name(w[1])) return std::nullopt;
+      r.name = lower(w[1]);
       if (r.verb == Verb::Set && !num(2)) return std::nullopt;
       return r;
     }

@@ -1,0 +1,52 @@
+// libFuzzer target over the worm grammar's whole receive path: line reader, checksum, parser,
+// formatter and session, with the test suite's fake controller (tests/protocol/fake_device.hpp)
+// whose answers, reports and events the input's bytes choose, so that every reply and line
+// format is exercised with ordinary, extreme and non-finite values. Both scalar types run
+// each input; stream_check.hpp checks the invariants.
+#include <cstdint>
+
+#include "stream_check.hpp"
+
+namespace {
+
+using namespace tendril;
+using namespace tendril::protocol;
+
+template <typename T>
+void run(const std::uint8_t* data, std::size_t size) {
+  test::FakeDevice<T> dev;
+  fuzz::StreamCheck<T, test::FakeDevice<T>, WormGrammar<T>, fuzz::WormOracle> check(dev);
+  const Status answers[] = {
+      Status::Ok,           Status::JointLimit,      Status::QueueFull,  Status::NotAllowed,
+      Status::AlarmLatched, Status::InvalidArgument, Status::OutOfReach, Status::Ok};
+  u32 now = 0xfffff000u;  // wraps early
+  for (std::size_t i = 0; i < size; ++i) {
+    const std::uint8_t b = data[i];
+    const std::uint8_t knob = data[(i * 7 + 3) % size];
+    dev.reply = Reply<T>{answers[knob % 8], Detail<T>{static_cast<i8>(knob % 5), fuzz::value_from<T>(b),
+                                                      fuzz::value_from<T>(knob)}};
+    dev.report.state = static_cast<State>(knob % 7);
+    dev.report.fault = answers[b % 8];
+    dev.report.joints_deg[knob % 3] = fuzz::value_from<T>(b);
+    dev.report.time_s = fuzz::value_from<T>(knob);
+    if (i % 16 == 15) {  // pushed lines: never a reply
+      if (knob % 3 == 0) {
+        dev.events.push_back(Event<T>{
+            static_cast<EventKind>(b % 3), answers[b % 8],
+            Detail<T>{static_cast<i8>(b % 4), fuzz::value_from<T>(knob), fuzz::value_from<T>(b)}});
+      }
+      now += 1000u * knob;
+      check.tick(now);
+    }
+    check.receive(b, now);
+  }
+}
+
+}  // namespace
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  if (size == 0) return 0;
+  run<double>(data, size);
+  run<float>(data, size);
+  return 0;
+}
