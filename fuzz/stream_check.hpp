@@ -55,6 +55,39 @@ T value_from(std::uint8_t b) {
   }
 }
 
+// A result code from one input byte: each of them, Ok more often.
+inline Status status_from(std::uint8_t b) {
+  static constexpr Status k_codes[32] = {
+      Status::Ok,           Status::InvalidArgument,  Status::ConstraintViolated,
+      Status::OutOfReach,   Status::JointLimit,       Status::Singular,
+      Status::Infeasible,   Status::UnknownCommand,   Status::QueueFull,
+      Status::NotAllowed,   Status::NotCalibrated,    Status::UnknownParameter,
+      Status::AlarmLatched, Status::EmergencyStop,    Status::SoftLimit,
+      Status::SpeedLimit,   Status::FollowingError,   Status::Stall,
+      Status::Collision,    Status::LinkTimeout,      Status::ParamsCorrupt,
+      Status::ParamsVersion, Status::EncoderImplausible, Status::LoopOverrun,
+      Status::WatchdogReset, Status::ServoTimeout,    Status::ServoFault,
+      Status::BusOverload,  Status::MalformedFrame,   Status::Ok,
+      Status::Ok,           Status::Ok};
+  return k_codes[b % 32];
+}
+
+// An event's code. UnknownParameter is left out: no controller sends it as an event, and
+// format_event does not handle it (fuzz/README.md, "Findings").
+inline Status event_status(std::uint8_t b) {
+  const Status s = status_from(b);
+  return s == Status::UnknownParameter ? Status::LinkTimeout : s;
+}
+
+// A detail for code s: index -2..17 (none, every joint, axis and acceleration, out of range).
+// A ServoFault's value is an EMCY code, 0..0xffff: the LingXtend formatter converts it to u16
+// and does not check its range (fuzz/README.md, "Findings").
+template <typename T>
+protocol::Detail<T> detail_from(Status s, std::uint8_t a, std::uint8_t b) {
+  const T value = s == Status::ServoFault ? static_cast<T>(a * 257 + b) : value_from<T>(b);
+  return protocol::Detail<T>{static_cast<i8>(a % 20 - 2), value, value_from<T>(a)};
+}
+
 // The lines written from index `from` on: framed, short enough, correctly checksummed.
 inline void check_written(const LineSink& sink, std::size_t from, const std::string& line) {
   if (sink.framing_errors != 0) fail("a written line is not one line of printable ASCII", line);
