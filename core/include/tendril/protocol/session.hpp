@@ -33,14 +33,24 @@
 // its CR LF. Time (us since any origin, wrapping) is passed in, never read.
 //
 // Flow control is send-response: the host sends a line and waits for its ok/error before the
-// next one (real-time bytes may be sent at any moment). The session holds one line of at most
-// k_max_line characters; a full motion queue is the device's QueueFull reply.
+// next one (real-time bytes may be sent at any moment). The session assembles one line of at
+// most k_max_line characters; a full motion queue is the device's QueueFull reply.
+//
+// Deferred replies (a Grammar with held_lines > 0): a request the device can only answer after
+// some cycles (the LingXtend's `clear` waits for its drives) is left pending when the device's
+// take_deferred() says so after handle(); tick() then asks poll_reply(reply) and sends it when
+// it comes. Lines that arrive meanwhile are held (held_lines.hpp) and executed in order after
+// it; an `estop` among them stops the arm at once (and is answered in its turn); lines beyond
+// the held ones are refused with QueueFull, in their turn. Such a Device also has
+//   bool take_deferred();                 // handle()'s reply is to come: true once
+//   bool poll_reply(protocol::Reply<T>& r);  // the deferred reply, once it is ready
 #pragma once
 
 #include "tendril/port/math.hpp"
 #include "tendril/port/types.hpp"
 #include "tendril/protocol/checksum.hpp"
 #include "tendril/protocol/format.hpp"
+#include "tendril/protocol/held_lines.hpp"
 #include "tendril/protocol/line_reader.hpp"
 #include "tendril/protocol/messages.hpp"
 #include "tendril/protocol/parser.hpp"
@@ -59,6 +69,8 @@ constexpr u32 k_max_report_period_us = 0x7fffffffu;
 // The worm arm's grammar (parser.hpp, commands.hpp): what a Grammar provides.
 //   Request, Parsed, Report             the request, the parser's result, the status report
 //   help, info, params, get, set, status, report   the verbs the session answers itself
+//   estop                               the verb that acts at once even while lines are held
+//   held_lines                          lines held while a reply is deferred (0: none deferred)
 //   parse(text, n)                      one line (without checksum) to a Parsed
 //   format_parse_error(b, parsed)       the error line of a line that did not parse
 //   help_lines, format_help(b, i)       the lines of `help`
@@ -77,7 +89,9 @@ struct WormGrammar {
   static constexpr Verb set = Verb::Set;
   static constexpr Verb status = Verb::Status;
   static constexpr Verb report = Verb::Report;
+  static constexpr Verb estop = Verb::Estop;
   static constexpr usize help_lines = k_help_lines;
+  static constexpr usize held_lines = 0;  // every reply is immediate
 
   static Parsed parse(const char* text, usize n) { return parse_request<T>(text, n); }
   template <usize C>
@@ -122,10 +136,12 @@ class Session {
         }
         return;
       case ReaderEvent::Error:
+        if (pending_) return hold_error(o, Defers{});
         format_reader_error(out_, o);
         send();
         return;
       case ReaderEvent::Line:
+        if (pending_) return hold_line(o.text, o.size, now_us, Defers{});
         on_line(o.text, o.size, now_us);
         return;
     }
@@ -136,8 +152,10 @@ class Session {
     for (usize i = 0; i < n; ++i) receive(bytes[i], now_us);
   }
 
-  // Periodic work: pushed status reports and events. Call every control cycle.
+  // Periodic work: a deferred reply, pushed status reports and events. Call every control
+  // cycle.
   void tick(u32 now_us) {
+    if (pending_) resolve_pending(now_us, Defers{});
     Event<T> e{};
     for (usize k = 0; k < k_max_events_per_tick && device_.poll_event(e); ++k) {
       Grammar::format_event(out_, e, device_.arm_name(), device_.version());
@@ -159,8 +177,81 @@ class Session {
   bool checksum_replies() const { return checksum_; }
   // Drops a partly received line (e.g. when the link is reopened).
   void reset_input() { reader_.reset(); }
+  // True while a request's reply is deferred (lines that arrive meanwhile are held).
+  bool reply_pending() const { return pending_; }
 
  private:
+  using Request = typename Grammar::Request;
+
+  // ---- deferred replies: only a Grammar with held_lines > 0 instantiates these -------------
+  template <bool B>
+  struct Deferring {};
+  using Defers = Deferring<(Grammar::held_lines > 0)>;
+
+  // handle() left its reply for later: remember the request and the checksum mode.
+  bool defer(const Request&, Deferring<false>) { return false; }
+  bool defer(const Request& r, Deferring<true>) {
+    if (!device_.take_deferred()) return false;
+    pending_ = true;
+    deferred_.request = r;
+    deferred_.checksum = checksum_;
+    return true;
+  }
+
+  // A line while a reply is outstanding waits its turn; an emergency stop acts now. Once the
+  // held entries are full, every later line is refused in its turn (overflow).
+  void hold_line(const char*, usize, u32, Deferring<false>) {}
+  void hold_line(const char* text, usize n, u32 now_us, Deferring<true>) {
+    const ChecksumCheck ck = check_checksum(text, n);
+    if (ck.status == Status::Ok) {
+      const typename Grammar::Parsed pr = Grammar::parse(text, ck.text_len);
+      if (pr.status == Status::Ok && pr.request.verb == Grammar::estop) {
+        device_.realtime(Realtime::EmergencyStop, now_us);
+      }
+    }
+    if (deferred_.overflow == 0 && held_.push_line(text, n)) return;
+    if (deferred_.overflow < 255) ++deferred_.overflow;
+  }
+  void hold_error(const ReaderOutput&, Deferring<false>) {}
+  void hold_error(const ReaderOutput& o, Deferring<true>) {
+    if (deferred_.overflow == 0 && held_.push_error(o)) return;
+    if (deferred_.overflow < 255) ++deferred_.overflow;
+  }
+
+  // The deferred reply, once the device has it; then the held entries and the overflow, in
+  // order (a held line may defer again).
+  void resolve_pending(u32, Deferring<false>) {}
+  void resolve_pending(u32 now_us, Deferring<true>) {
+    Reply<T> reply{Status::Ok, Detail<T>{0, 0, 0}};
+    if (!device_.poll_reply(reply)) return;
+    pending_ = false;
+    checksum_ = deferred_.checksum;
+    send_reply(reply, deferred_.request);
+    HeldEntry e;
+    while (!pending_ && held_.pop(e)) {
+      if (e.error == Status::Ok) {
+        on_line(e.text, e.size, now_us);
+        continue;
+      }
+      const ReaderOutput o{ReaderEvent::Error, Realtime::StatusQuery, e.error, e.bad_byte,
+                           e.bad_column, nullptr, 0};
+      format_reader_error(out_, o);
+      send();
+    }
+    for (; !pending_ && deferred_.overflow > 0; --deferred_.overflow) {
+      ParamInfo<T> p{};
+      send_error(Status::QueueFull,
+                 Detail<T>{k_held_full, 0, static_cast<T>(Grammar::held_lines)}, Request{},
+                 false, p);
+    }
+  }
+
+  void send_reply(const Reply<T>& reply, const Request& r) {
+    if (reply.status == Status::Ok) return send_ok();
+    ParamInfo<T> p{};
+    const bool has_param = r.verb == Grammar::set && device_.find_param(r.name, p);
+    send_error(reply.status, reply.detail, r, has_param, p);
+  }
   void on_line(const char* text, usize n, u32 now_us) {
     const ChecksumCheck ck = check_checksum(text, n);
     checksum_ = ck.present;
@@ -177,8 +268,6 @@ class Session {
     }
     execute(pr.request, now_us);
   }
-
-  using Request = typename Grammar::Request;
 
   void execute(const Request& r, u32 now_us) {
     switch (r.verb) {
@@ -219,10 +308,8 @@ class Session {
         return send_ok();
       default: {
         const Reply<T> reply = device_.handle(r, now_us);
-        if (reply.status == Status::Ok) return send_ok();
-        ParamInfo<T> p{};
-        const bool has_param = r.verb == Grammar::set && device_.find_param(r.name, p);
-        return send_error(reply.status, reply.detail, r, has_param, p);
+        if (defer(r, Defers{})) return;
+        return send_reply(reply, r);
       }
     }
   }
@@ -278,6 +365,18 @@ class Session {
   Sink& sink_;
   LineReader reader_;
   LineBuffer<> out_;
+  // A deferred reply outstanding, its request, and what arrived meanwhile.
+  template <usize N, typename R>
+  struct DeferredState {
+    R request{};
+    bool checksum = false;
+    u8 overflow = 0;  // lines beyond the held ones, refused in their turn
+  };
+  template <typename R>
+  struct DeferredState<0, R> {};
+  bool pending_ = false;
+  DeferredState<Grammar::held_lines, Request> deferred_;
+  HeldLines<Grammar::held_lines> held_;
   bool checksum_ = false;
   T report_hz_ = 0;
   u32 report_period_us_ = 0;
