@@ -6,14 +6,15 @@
 //     input's next byte (its first byte after the last line), at most k_cycle_budget in all:
 //     a leading blank, the case of a word or an empty line changes how long a motion runs.
 // drive() aborts (fail()) when
-//   - Ctrl-X or an executed `estop` line does not latch the emergency stop at once (Alarm,
-//     EmergencyStop the reason), or `estop` is not answered ok;
+//   - Ctrl-X, an executed `estop` line, or one held behind a deferred reply does not latch the
+//     emergency stop at once (Alarm, EmergencyStop the reason), or `estop` is not answered ok;
 //   - after it, until an executed `clear`, a cycle leaves the alarm, another reason replaces
 //     the emergency stop, or the drives are not stopped (Rig::stopped());
 // and the Rig's cycle() checks the rest (outputs finite, setpoints within limits).
 // A Rig provides:
 //   Outcome receive(u8 b)   the byte to the session (StreamCheck::receive)
-//   void cycle()            one control cycle and the session's tick, with its checks
+//   auto cycle()            one control cycle and the session's tick, with its checks; returns
+//                           the held lines the tick executed (StreamCheck::tick)
 //   void inject(u8 b, std::size_t i)   plant event b (0x01..0x07) at input position i
 //   bool estop_latched()    Alarm with EmergencyStop latched
 //   bool stopped()          the drives were stopped by the last cycle
@@ -29,9 +30,10 @@
 namespace tendril::fuzz {
 
 // Control cycles a whole input may run (at 1 kHz, 5 s of controller time): under the sanitizers
-// a cycle of a continuous `move` on the LingXtend takes up to 0.3 ms, so an input stays within a
-// few seconds and a hang stands out against the per-input timeout (30 s).
+// a cycle of a continuous `move` on the LingXtend takes up to 0.3 ms, so an input takes at most
+// some 3 s of CPU time (both scalar types), and a hang stands out against k_cpu_seconds.
 constexpr std::uint32_t k_cycle_budget = 5000;
+constexpr unsigned k_cpu_seconds = 20;
 
 // Cycles after a line, from the next byte's low four bits: from none to a few seconds.
 inline std::uint32_t cycles_after(std::uint8_t b) {
@@ -47,17 +49,29 @@ inline bool is_plant_event(std::uint8_t b) {
 template <typename Rig>
 void drive(Rig& rig, const std::uint8_t* data, std::size_t size) {
   std::uint32_t budget = k_cycle_budget;
-  bool estopped = false;  // an emergency stop sent and no clear since
+  bool estopped = false;  // an emergency stop sent and no clear executed since
   std::string last;       // the last line, for the failure message
+  // An executed line: an estop answered ok and latched, a clear ends the watch.
+  const auto executed = [&](const auto& ref, Status answer, const std::string& line) {
+    if (Rig::is_estop(ref)) {
+      if (answer != Status::Ok) fail("estop refused", line);
+      if (!rig.estop_latched()) fail("estop did not latch the emergency stop", line);
+      estopped = true;
+    } else if (Rig::is_clear(ref)) {
+      estopped = false;
+    }
+  };
   const auto run = [&](std::uint32_t n) {
     if (n > budget) n = budget;
     budget -= n;
     if (tracing() && n > 0) std::fprintf(stderr, "~ %u cycles\n", static_cast<unsigned>(n));
     for (std::uint32_t k = 0; k < n; ++k) {
-      rig.cycle();
-      if (!estopped) continue;
-      if (!rig.estop_latched()) fail("a cycle left the emergency stop's alarm", last);
-      if (!rig.stopped()) fail("the drives run after an emergency stop", last);
+      const auto held = rig.cycle();
+      if (estopped) {
+        if (!rig.estop_latched()) fail("a cycle left the emergency stop's alarm", last);
+        if (!rig.stopped()) fail("the drives run after an emergency stop", last);
+      }
+      for (const auto& e : held) executed(e.ref, e.answer, "(a held line)");
     }
   };
   for (std::size_t i = 0; i < size; ++i) {
@@ -74,13 +88,11 @@ void drive(Rig& rig, const std::uint8_t* data, std::size_t size) {
     }
     if (!out.line_ended) continue;
     last = out.line;
-    if (out.executed && Rig::is_estop(*out.ref)) {
-      if (out.answer != Status::Ok) fail("estop refused", last);
-      if (!rig.estop_latched()) fail("estop did not latch the emergency stop", last);
+    if (out.held && out.ref && Rig::is_estop(*out.ref)) {  // acts now, answered in its turn
+      if (!rig.estop_latched()) fail("a held estop did not latch the emergency stop", last);
       estopped = true;
-    } else if (out.executed && Rig::is_clear(*out.ref)) {
-      estopped = false;
     }
+    if (out.executed) executed(*out.ref, out.answer, last);
     run(cycles_after(data[(i + 1) % size]));
   }
 }

@@ -1,19 +1,25 @@
 // libFuzzer target: the LingXtend controller (lingxtend_controller.hpp) behind its protocol
 // session, on the tests' six fake servo drives (tests/controller/lingxtend_fake_servos.hpp),
 // stepped between lines so that motions run (controller_drive.hpp says how the input is read).
+// Every received byte keeps the controller's link watchdog fed, as the transport does.
 // Besides the session's and the emergency stop's invariants, every cycle checks:
 //   - every command written to the drives is finite;
-//   - in the alarm the drives are quick-stopped and told velocity zero on every cycle;
+//   - in the alarm the drives are told velocity zero on every cycle, and quick-stopped on it
+//     but while `clear` waits for them to enable;
 //   - calibrated and not in the alarm, the setpoints lie within the measured limits (sliders,
-//     gap, joints) widened by the limit margins.
+//     gap, joints) widened by the limit margins;
+//   - a deferred reply (`clear`'s) comes within 3 s of controller time (its timeout is 2 s).
 // Plant events (bytes 0x01..0x07, the axis the input position modulo 6): 1 a bus fault in the
-// next read (timeout, fault, storm or bad frame by turns), 2 a drive's fault bit on/off, 3 its
-// position not finite on/off, 4 stuck on/off, 5 silent on/off; 6 and 7 nothing.
+// next read (timeout, fault, storm or bad frame by turns), 2 the drive's fault bit (a fault
+// reset clears it), 3 its position not finite on/off, 4 stuck on/off, 5 silent on/off, 6 its
+// fault's cause persisting on/off (the reset cannot clear the bit); 7 nothing.
 // Both scalar types run each input.
 #include <cmath>
 #include <cstdint>
+#include <vector>
 
 #include "controller_drive.hpp"
+#include "number_mutator.hpp"
 #include "lingxtend_fake_servos.hpp"
 #include "tendril/controller/lingxtend_controller.hpp"
 
@@ -50,6 +56,7 @@ struct Rig {
   u32 now = 0xfff00000u;  // the clock wraps after a second
   int quick_stops = 0;    // the drives' count before the last cycle
   u8 bus_faults = 0;
+  u32 pending_us = 0;  // controller time a reply has been deferred
 
   Rig() {
     // At the reference pose, the drives' readings offset as calibrate must learn them.
@@ -61,7 +68,10 @@ struct Rig {
     ctl.begin(now);
   }
 
-  typename Check::Outcome receive(std::uint8_t b) { return check.receive(b, now); }
+  typename Check::Outcome receive(std::uint8_t b) {
+    ctl.link_activity(now);
+    return check.receive(b, now);
+  }
   const std::string& pending() const { return check.pending(); }
   static bool is_estop(const Ref& r) { return r.verb == protocol::lx::Verb::Estop; }
   static bool is_clear(const Ref& r) { return r.verb == protocol::lx::Verb::Clear; }
@@ -87,8 +97,8 @@ struct Rig {
         return;
       }
       case 2:
-        hal.fault_bit[a] = !hal.fault_bit[a];
-        hal.fault_code[a] = hal.fault_bit[a] ? 0x7500 : 0;
+        hal.fault_bit[a] = true;
+        hal.fault_code[a] = 0x7500;
         return;
       case 3:
         hal.nan_position[a] = !hal.nan_position[a];
@@ -99,20 +109,33 @@ struct Rig {
       case 5:
         hal.absent[a] = !hal.absent[a];
         return;
+      case 6:
+        hal.fault_cause[a] = !hal.fault_cause[a];
+        hal.fault_bit[a] = hal.fault_bit[a] || hal.fault_cause[a];
+        return;
       default:
         return;
     }
   }
 
-  void cycle() {
+  std::vector<typename Check::Executed> cycle() {
     quick_stops = hal.quick_stops;
-    now += ctl.loop_period_us();
+    const u32 period = ctl.loop_period_us();
+    now += period;
     ctl.step(now);
-    if (ctl.state() == protocol::State::Alarm && !stopped()) {
-      fuzz::fail("the drives run in the alarm", check.pending());
+    if (ctl.state() == protocol::State::Alarm) {
+      if (!ctl.clearing() && !stopped()) fuzz::fail("the drives run in the alarm", check.pending());
+      for (u8 i = 0; i < k_servo_axes; ++i) {
+        const ServoCommand<T>& c = hal.written[i];
+        if (c.mode != controller::ServoMode::Velocity || c.velocity != 0) {
+          fuzz::fail("a drive told to move in the alarm", check.pending());
+        }
+      }
     }
     if (ctl.calibrated() && ctl.state() != protocol::State::Alarm) check_setpoints();
-    check.tick(now);
+    pending_us = check.reply_pending() ? pending_us + period : 0;
+    if (pending_us > 3000000u) fuzz::fail("a deferred reply never came", check.pending());
+    return check.tick(now);
   }
 
   // The setpoints within the measured limits, widened by the margins (and a rounding's
@@ -144,6 +167,7 @@ void run(const std::uint8_t* data, std::size_t size) {
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   if (size == 0) return 0;
+  const tendril::fuzz::CpuLimit limit(tendril::fuzz::k_cpu_seconds);
   run<double>(data, size);
   run<float>(data, size);
   return 0;

@@ -1,11 +1,13 @@
 // libFuzzer target over the LingXtend grammar's receive path (lingxtend_grammar.hpp and the
 // shared line reader, checksum, numbers and session), with the test suite's fake controller
 // (tests/protocol/fake_device.hpp) speaking the LingXtend request and report. The input's bytes
-// choose its answers (every result code, every axis number of a detail), reports and events, so
-// that every LingXtend message is formatted with ordinary, extreme and non-finite values. Both
-// scalar types run each input; stream_check.hpp checks the invariants.
+// choose its answers (every result code, every axis number of a detail), whether and how long a
+// reply is deferred (lines then held), reports and events, so that every LingXtend message is
+// formatted with ordinary, extreme and non-finite values. Both scalar types run each input;
+// stream_check.hpp checks the invariants.
 #include <cstdint>
 
+#include "number_mutator.hpp"
 #include "stream_check.hpp"
 
 namespace {
@@ -27,6 +29,8 @@ void run(const std::uint8_t* data, std::size_t size) {
     const std::uint8_t b = data[i];
     const std::uint8_t knob = data[(i * 7 + 3) % size];
     dev.reply = Reply<T>{status_from(knob), detail_from<T>(status_from(knob), knob, b)};
+    dev.defer = (knob & 0x30) == 0x30;  // a reply a quarter of the time deferred, as `clear`'s
+    dev.defer_polls = b % 5;            // ... for so many ticks
     lx::StatusReport<T>& r = dev.report;
     r.state = static_cast<State>(knob % 7);
     r.fault = status_from(b);
@@ -56,6 +60,7 @@ void run(const std::uint8_t* data, std::size_t size) {
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   if (size == 0) return 0;
+  const tendril::fuzz::CpuLimit limit(5);  // an input takes milliseconds
   run<double>(data, size);
   run<float>(data, size);
   return 0;

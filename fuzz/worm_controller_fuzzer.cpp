@@ -2,7 +2,8 @@
 // on the tests' fake HAL and three-axis plant (tests/controller/worm_fake_hal.hpp), stepped
 // between lines so that motions run (controller_drive.hpp says how the input is read). A line
 // ended by CR also runs one control cycle at each run_due_cycles() of its command, as the
-// Mega does while it checks a motion (the controller is re-entered mid-command).
+// Mega does while it checks a motion (the controller is re-entered mid-command). Every received
+// byte keeps the controller's link watchdog fed, as the transport does.
 // Besides the session's and the emergency stop's invariants, every cycle checks:
 //   - every bridge duty is within the PWM's range, the gripper pulse 0 or 500..2500 us, the
 //     motor voltages and the axis setpoints finite;
@@ -15,8 +16,10 @@
 // Both scalar types run each input.
 #include <cmath>
 #include <cstdint>
+#include <vector>
 
 #include "controller_drive.hpp"
+#include "number_mutator.hpp"
 #include "tendril/controller/worm_controller.hpp"
 #include "worm_fake_hal.hpp"
 
@@ -66,6 +69,7 @@ struct Rig {
 
   typename Check::Outcome receive(std::uint8_t b) {
     cycles_in_check = b == '\r';
+    ctl.link_activity(now);
     return check.receive(b, now);
   }
   const std::string& pending() const { return check.pending(); }
@@ -101,7 +105,7 @@ struct Rig {
     }
   }
 
-  void cycle() {
+  std::vector<typename Check::Executed> cycle() {
     const u32 p = ctl.loop_period_us();
     hal.advance(p * 1e-6);
     now += p;
@@ -116,7 +120,7 @@ struct Rig {
       fuzz::fail("a bridge drives in the alarm", check.pending());
     }
     if (s == protocol::State::Moving || s == protocol::State::Tracking) check_setpoints();
-    check.tick(now);
+    return check.tick(now);
   }
 
   void check_setpoints() const {
@@ -149,6 +153,7 @@ extern "C" const char* __ubsan_default_options() {
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   if (size == 0) return 0;
+  const tendril::fuzz::CpuLimit limit(tendril::fuzz::k_cpu_seconds);
   run<double>(data, size);
   run<float>(data, size);
   return 0;

@@ -5,6 +5,7 @@
 // types run each input; stream_check.hpp checks the invariants.
 #include <cstdint>
 
+#include "number_mutator.hpp"
 #include "stream_check.hpp"
 
 namespace {
@@ -50,6 +51,7 @@ void run(const std::uint8_t* data, std::size_t size) {
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   if (size == 0) return 0;
+  const tendril::fuzz::CpuLimit limit(5);  // an input takes milliseconds
   run<double>(data, size);
   run<float>(data, size);
   return 0;

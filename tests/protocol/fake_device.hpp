@@ -34,9 +34,31 @@ struct FakeDevice {
   const char* arm = "worm3dof";
   const char* firmware = "0.1.0";
 
+  // Deferred replies (a grammar with held lines, session.hpp): with `defer` set, handle() leaves
+  // its reply for later, and poll_reply() gives it at the `defer_polls`-th poll after.
+  bool defer = false;
+  int defer_polls = 0;
+
   Reply<T> handle(const Req& r, u32) {
     handled.push_back(r);
+    if (defer) {
+      deferring_ = true;
+      waiting_ = true;
+      polls_left_ = defer_polls;
+      deferred_ = reply;
+    }
     return reply;
+  }
+  bool take_deferred() {
+    const bool d = deferring_;
+    deferring_ = false;
+    return d;
+  }
+  bool poll_reply(Reply<T>& r) {
+    if (!waiting_ || polls_left_-- > 0) return false;
+    waiting_ = false;
+    r = deferred_;
+    return true;
   }
   void realtime(Realtime b, u32) { realtime_bytes.push_back(b); }
   Report status() const {
@@ -63,6 +85,12 @@ struct FakeDevice {
   const char* arm_name() const { return arm; }
   const char* version() const { return firmware; }
   T loop_hz() const { return T(100); }
+
+ private:
+  bool deferring_ = false;
+  bool waiting_ = false;
+  int polls_left_ = 0;
+  Reply<T> deferred_{Status::Ok, Detail<T>{0, 0, 0}};
 };
 
 // Keeps each written line (without its CR LF); `framing_errors` counts writes that were not
