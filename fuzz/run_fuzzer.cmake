@@ -7,7 +7,7 @@
 # <name> is worm_session, lingxtend_session, worm_controller or lingxtend_controller
 # (fuzz/README.md). The binary, WORK_DIR/<name>, is rebuilt when a source is newer. Fails if it
 # does not build or finds an input that breaks an invariant, crashes, trips a sanitizer or
-# outlasts the per-input timeout; replay with `WORK_DIR/<name> <file>`.
+# hangs; replay with `WORK_DIR/<name> <file>`.
 foreach(var CLANGXX SOURCE_DIR WORK_DIR FUZZ_TARGET)
   if(NOT DEFINED ${var})
     message(FATAL_ERROR "run_fuzzer.cmake: -D${var}=... is required")
@@ -20,14 +20,16 @@ if(NOT DEFINED SEED)
   set(SEED 1)
 endif()
 
-# Per target: its grammar's dictionary and the per-input timeout (s). A controller input runs
-# at most a few seconds (fuzz/controller_drive.hpp); a session input milliseconds.
+# Per target: its grammar's dictionary and libFuzzer's per-input timeout (s, wall clock). A hang
+# is caught first by the targets' CPU-time limit (20 s for a controller input, which takes a few
+# seconds at most; 5 s for a session input, milliseconds): this only backs it up, far enough
+# above it that a run at nice 19 on a busy machine is not taken for a hang.
 if(FUZZ_TARGET MATCHES "^(worm|lingxtend)_(session|controller)$")
   set(dict ${SOURCE_DIR}/fuzz/${CMAKE_MATCH_1}.dict)
   if(CMAKE_MATCH_2 STREQUAL "controller")
-    set(timeout 30)
+    set(timeout 600)
   else()
-    set(timeout 10)
+    set(timeout 120)
   endif()
 else()
   message(FATAL_ERROR "run_fuzzer.cmake: no fuzz target '${FUZZ_TARGET}'")

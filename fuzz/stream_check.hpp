@@ -154,30 +154,31 @@ bool same_args(const Q& q, const R& r) {
   return true;
 }
 
-// Whether a word of the line is a number in (FLT_MAX, FLT_MAX + half an ulp): a float rounds it
-// to FLT_MAX, but parse_number<float> refuses it (fuzz/README.md, "Findings"). The oracles
-// follow the parser there until it is fixed, so that the targets run on.
-inline bool has_float_edge_number(const std::string& line) {
-  const double max = std::numeric_limits<float>::max();
-  const double half_ulp = 0x1p103;
+// Whether a word of the line is a number just past T's largest finite value, which T rounds
+// to that value (up to half an ulp above it) but parse_number<T> refuses (fuzz/README.md,
+// "Findings"). The oracles follow the parser there until it is fixed, so that the targets run
+// on.
+template <typename T>
+bool has_edge_number(const std::string& line) {
+  const long double max = std::numeric_limits<T>::max();
+  const long double half_ulp = sizeof(T) == sizeof(float) ? 0x1p103L : 0x1p970L;
   std::size_t i = 0;
   while (i < line.size()) {
     const std::size_t j = line.find_first_of(" \t*", i);
     const std::string w = line.substr(i, j == std::string::npos ? std::string::npos : j - i);
     i = j == std::string::npos ? line.size() : j + 1;
-    double v = 0;
-    if (!w.empty() && protocol::test::reference_number<double>(w, v) && std::fabs(v) > max &&
-        std::fabs(v) < max + half_ulp) {
-      return true;
-    }
+    double ignored = 0;
+    if (w.empty() || !protocol::test::reference_number<T>(w, ignored)) continue;
+    const long double v = std::fabs(std::strtold(w.c_str(), nullptr));
+    if (v > max && v < max + half_ulp) return true;
   }
   return false;
 }
 
-// The reference's reading of a line, but for has_float_edge_number() in float.
+// The reference's reading of a line, but for has_edge_number<T>().
 template <typename T, typename Ref>
-std::optional<Ref> follow_float_edge(std::optional<Ref> r, const std::string& line) {
-  if (r && sizeof(T) == sizeof(float) && has_float_edge_number(line)) return std::nullopt;
+std::optional<Ref> follow_edge(std::optional<Ref> r, const std::string& line) {
+  if (r && has_edge_number<T>(line)) return std::nullopt;
   return r;
 }
 
@@ -186,7 +187,7 @@ struct WormOracle {
   using Ref = protocol::test::ReferenceRequest;
   template <typename T>
   static std::optional<Ref> parse(const std::string& line) {
-    return follow_float_edge<T>(protocol::test::reference_parse<T>(line), line);
+    return follow_edge<T>(protocol::test::reference_parse<T>(line), line);
   }
   static bool by_session(const Ref& r) { return protocol::test::answered_by_session(r.verb); }
   static bool is_estop(const Ref& r) { return r.verb == protocol::Verb::Estop; }
@@ -202,7 +203,7 @@ struct LingxtendOracle {
   using Ref = protocol::lx::test::ReferenceRequest;
   template <typename T>
   static std::optional<Ref> parse(const std::string& line) {
-    return follow_float_edge<T>(protocol::lx::test::reference_parse<T>(line), line);
+    return follow_edge<T>(protocol::lx::test::reference_parse<T>(line), line);
   }
   static bool by_session(const Ref& r) { return protocol::lx::test::answered_by_session(r.verb); }
   static bool is_estop(const Ref& r) { return r.verb == protocol::lx::Verb::Estop; }
