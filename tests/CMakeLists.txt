@@ -9,11 +9,18 @@ add_library(tendril_test_main STATIC support/main.cpp)
 target_link_libraries(tendril_test_main PUBLIC GTest::gtest)
 target_include_directories(tendril_test_main PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 
+# REAL_TIME: the tests run the SLCAN pty on the wall clock; they never run beside the CPU-heavy
+# fuzz builds (or each other), whose load would starve the simulated bus (RESOURCE_LOCK).
 function(tendril_add_test name)
-  cmake_parse_arguments(T "" "" "SOURCES;LIBS" ${ARGN})
+  cmake_parse_arguments(T "REAL_TIME" "" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${T_SOURCES})
   target_link_libraries(${name} PRIVATE tendril::core tendril_test_main ${T_LIBS})
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  if(T_REAL_TIME)
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
+                         PROPERTIES TIMEOUT 600 RESOURCE_LOCK tendril_real_time)
+  else()
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  endif()
 endfunction()
 
 # tendril_add_avr_link_test(<name> <source>): the source, float instantiations of core
@@ -43,7 +50,8 @@ function(tendril_add_fuzz_test area target)
                    -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/fuzz
                    -DFUZZ_TARGET=${target} -DSECONDS=12 -DSEED=1
                    -P ${PROJECT_SOURCE_DIR}/fuzz/run_fuzzer.cmake)
-  set_tests_properties(${area}.fuzz_${target}_briefly PROPERTIES TIMEOUT 300)
+  set_tests_properties(${area}.fuzz_${target}_briefly
+                       PROPERTIES TIMEOUT 300 RESOURCE_LOCK tendril_real_time)
 endfunction()
 
 add_subdirectory(core)

@@ -14,7 +14,7 @@ add_dependencies(tendril_e2e_test tendril tendril-sim)
 
 # The LingXtend arm end to end: tendril-sim --arm lingxtend, its protocol pty driven by the
 # link library's client, its servo bus through the SLCAN pty.
-tendril_add_test(tendril_lingxtend_e2e_test
+tendril_add_test(tendril_lingxtend_e2e_test REAL_TIME
   SOURCES lingxtend_e2e_test.cpp sim_process.cpp
   LIBS tendril::host)
 target_compile_definitions(tendril_lingxtend_e2e_test PRIVATE

@@ -1,6 +1,6 @@
 # The virtual LingXtend arm (sim/lingxtend_arm): controller, protocol, servo-bus master and the
 # simulated drives together.
-tendril_add_test(lingxtend_arm_test
+tendril_add_test(lingxtend_arm_test REAL_TIME
   SOURCES virtual_lingxtend_test.cpp
   LIBS tendril::sim_lingxtend_arm)
 tendril_add_test(lingxtend_experiments_test
